@@ -7,8 +7,10 @@ from signals import cents, flyback_times
 
 import bowedstring as bs
 from bowedstring.friction.curve import TABLE_ERROR
-from bowedstring.friction.thermal import Contact, diffusion_modes, enhanced_thermal, thermal
-from bowedstring.kernel import curve_mu
+from bowedstring.friction.thermal import Contact, diffusion_modes, enhanced_thermal, mode_steps, thermal
+from bowedstring.kernel import MODES, curve_mu, simulate
+from bowedstring.plan import empty_outputs, kernel_args
+from bowedstring.run import build_plan
 from bowedstring.steady import steady_sliding
 
 SEED = dict(hairs=6, beta=0.05, force=1.22, speed=0.05, start="helmholtz", duration=1.0)
@@ -29,6 +31,30 @@ def test_diffusion_memory_is_one_over_sqrt_pi_t():
     approx = np.exp(-np.outer(t, lam)) @ w
     assert np.abs(approx * np.sqrt(np.pi * t) - 1).max() < 2e-3
     assert lam.size <= 30
+
+
+
+@pytest.mark.parametrize("law", ["enhanced-thermal", "thermal"])
+def test_modes_that_decay_below_rounding_hold_no_state(law):
+    """The kernel keeps the state of the modes whose per-step decay is at least the machine
+    epsilon, and the others' gains in the conductance: the run agrees with one that keeps every
+    mode to rounding (0.05 s of the seed's case, shorter than the time a last-bit change takes
+    to grow)."""
+    plan = build_plan(friction=law, **(SEED | {"duration": 0.05}))
+    law_args = plan.friction.kernel_law(plan.dt)
+    decay, gain = mode_steps(plan.friction.contact, plan.dt)
+    held = decay >= np.finfo(float).eps
+    assert 0 < held.sum() < decay.size
+    assert np.array_equal(law_args.modes, np.stack([decay[held], gain[held]]))
+    forces = []
+    for modes in (law_args.modes, np.stack([decay, gain])):
+        buffers, outputs = plan.buffers(), empty_outputs(plan)
+        args = list(kernel_args(plan, buffers, outputs))
+        at = next(k for k, a in enumerate(args) if a is law_args.modes)
+        args[at], args[at + 2] = modes, np.zeros((plan.bow.hairs, MODES + modes.shape[1]))
+        simulate(*args)
+        forces.append(outputs["bridge_force"])
+    assert np.abs(forces[0] - forces[1]).max() <= 1e-12 * np.abs(forces[1]).max()
 
 
 @pytest.mark.parametrize("rosin", ["bow", "rod"])

@@ -22,9 +22,10 @@ from .run import build_plan, simulate
 
 # The common setting of every case: the default string, bow position, force and friction law.
 SETTING = {"string": "cello-D", "friction": "friction-curve", "beta": 0.1, "force": 0.5}
-# (name, hairs, friction law, target in ms per simulated second)
-SPEED_CASES = (("point bow", 1, "friction-curve", 12.0), ("6 hairs", 6, "friction-curve", 25.0),
-               ("6 hairs, enhanced thermal", 6, "enhanced-thermal", 35.0))
+# (name, hairs, friction law, target in ms per simulated second: issue 2's for the point bow,
+# issue 6's performance pass for the others, which tightened issues 2 and 3's 25 and 35)
+SPEED_CASES = (("point bow", 1, "friction-curve", 12.0), ("6 hairs", 6, "friction-curve", 20.0),
+               ("6 hairs, enhanced thermal", 6, "enhanced-thermal", 30.0))
 TARGET_CACHED_START_S = 1.0
 TARGET_PEAK_MB = 400.0
 MEMORY_DURATION = 10.0                  # s simulated by the memory runs

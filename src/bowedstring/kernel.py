@@ -20,8 +20,9 @@ Friction laws (``law``): LAW_RATE, mu a function of the sliding speed (friction/
 plastic rosin with mu(T) (Smith & Woodhouse 2000); LAW_ENHANCED, f = F KY(T) h(dv) (Woodhouse &
 Galluzzo 2025). For the thermal laws each point keeps ``fstate``: the contact temperature rise T [K],
 the last sliding speed (the enhanced law's Newton warm start), the last step's heat power, the last
-step's temperature change (the implicit solve starts from T plus that change) and the diffusion
-modes s_j (docs/friction-thermal.md 2.4).
+step's temperature change (the implicit solve starts from T plus that change), the diffusion
+modes s_j (docs/friction-thermal.md 2.4) and sum_j decay_j s_j, the modes' share of the next step's
+substrate temperature (zero with the modes at rest).
 """
 
 from __future__ import annotations
@@ -32,12 +33,13 @@ from numba import njit
 NEWTON_ITERATIONS = 100
 LAW_RATE, LAW_THERMAL, LAW_ENHANCED = 0, 1, 2
 # fstate columns
-TEMPERATURE, SLIP, POWER, RISE, MODES = 0, 1, 2, 3, 4
+TEMPERATURE, SLIP, POWER, RISE, STORED, MODES = 0, 1, 2, 3, 4, 5
 # ``thermal`` scalars: kappa (run / calibration area ratio), p_cal [Pa], C / dt [W/(m^2 K)],
 # rho c delta / (pi a) [J/(m^3 K)], 1 / l [1/m], dt [s], 1 / table step [1/K], G = 1 / (sum of the
 # gains) [W/(m^2 K)], 1 / (C / dt + G) [m^2 K/W] (the sticking contact's balance)
 KAPPA, P_CAL, C_DT, CONVEY, INV_L, DT, INV_T_STEP, G_STICK, INV_STICK = range(9)
 # ``modes`` rows: per-step decay exp(-lambda_j dt), gain (w_j / e) (1 - exp(-lambda_j dt)) / lambda_j [m^2 K/W]
+# of the modes whose state is kept (friction/thermal.py: those that decay below rounding in a step are not)
 DECAY, BETA = range(2)
 
 
@@ -217,6 +219,18 @@ def implicit_temperature(table, inv_step, dn, r, p, guess):
     return _interval_root(table, inv_step, dn, r, p, k)
 
 
+@njit(cache=True, fastmath=True, error_model='numpy', _nrt=False, inline='always')
+def _advance_modes(modes, fstate, i, flux, washout):
+    """Advance contact i's diffusion modes by one step under the heat flux ``flux`` [W/m^2] and
+    the wash-out factor; return the next step's sum_j decay_j s_j, summed in the same pass."""
+    stored = 0.0
+    for j in range(modes.shape[1]):
+        s = washout * (modes[DECAY, j] * fstate[i, MODES + j] + modes[BETA, j] * flux)
+        fstate[i, MODES + j] = s
+        stored += modes[DECAY, j] * s
+    return stored
+
+
 @njit(cache=True, fastmath=True, error_model='numpy', _nrt=False)
 def heat_steps(thermal, table, modes, fstate):
     """Advance every contact's temperature by one step (docs/friction-thermal.md 2.4), after all
@@ -227,14 +241,12 @@ def heat_steps(thermal, table, modes, fstate):
     contact by exp(-|dv| dt / l) (first-order splitting). Per contact, fstate[i, SLIP] is |dv|
     [m/s] and fstate[i, POWER] the P [W/m^2] such that the heat flux is P m(T) (zero when |dv|
     is). Implicit in the heat source, so stable at any slip speed. A sticking contact (no
-    wash-out, no source) takes no division. One call for all contacts, so that their updates
-    overlap."""
-    n_modes = modes.shape[1]
+    wash-out, no source) takes no division, and its modes no wash-out factor (exactly 1). Each
+    mode update also sums the next step's fstate[i, STORED] = sum_j decay_j s_j, so one pass
+    over the modes per step. One call for all contacts, so that their updates overlap."""
     for i in range(fstate.shape[0]):
         speed, power = fstate[i, SLIP], fstate[i, POWER]
-        stored = 0.0
-        for j in range(n_modes):
-            stored += modes[DECAY, j] * fstate[i, MODES + j]
+        stored = fstate[i, STORED]
         heat = thermal[C_DT] * fstate[i, TEMPERATURE]
         if speed == 0.0:
             washout, g = 1.0, thermal[G_STICK]
@@ -250,8 +262,10 @@ def heat_steps(thermal, table, modes, fstate):
                 t = implicit_temperature(table, thermal[INV_T_STEP], dn, heat + stored * g, power,
                                          fstate[i, TEMPERATURE] + fstate[i, RISE])
         flux = (t - stored) * g
-        for j in range(n_modes):
-            fstate[i, MODES + j] = washout * (modes[DECAY, j] * fstate[i, MODES + j] + modes[BETA, j] * flux)
+        if speed == 0.0:                            # a literal 1: its multiply is folded away
+            fstate[i, STORED] = _advance_modes(modes, fstate, i, flux, 1.0)
+        else:
+            fstate[i, STORED] = _advance_modes(modes, fstate, i, flux, washout)
         fstate[i, RISE] = t - fstate[i, TEMPERATURE]
         fstate[i, TEMPERATURE] = t
 
@@ -269,9 +283,9 @@ def thermal_contact(law, curve, mu_s, thermal, table, modes, u, y, normal, previ
         h = 1.0
     else:
         f, st, s = solve_rate_curve(curve, mu_s, u, y, normal * kappa * m, previous, fstate[i, SLIP])
-        h = abs(f) / (normal * kappa * m) if normal > 0.0 else 0.0    # h(|dv|) while slipping
+        h = abs(f) / (normal * kappa * m) if st != 0 and normal > 0.0 else 0.0     # h(|dv|) while slipping
     fstate[i, SLIP] = s
-    fstate[i, POWER] = thermal[P_CAL] * s * h if normal > 0.0 else 0.0
+    fstate[i, POWER] = thermal[P_CAL] * s * h if st != 0 and normal > 0.0 else 0.0
     return f, st
 
 

@@ -187,7 +187,7 @@ class ThermalFriction(FrictionModel):
         return float(self.steady_temperature(v, dt))
 
     def n_state(self, dt: float) -> int:
-        return MODES + diffusion_modes(dt)[0].size
+        return MODES + self.kernel_law(dt).modes.shape[1]
 
     def kernel_law(self, dt: float) -> KernelLaw:
         return _kernel_law(self, dt)
@@ -213,11 +213,15 @@ def _kernel_law(model: ThermalFriction, dt: float) -> KernelLaw:
     decay, gain = mode_steps(c, dt)
     step, table = model.calibration(dt)
     conductance = 1.0 / gain.sum()
+    # A mode that decays below rounding within one step holds only the last step's input, and its
+    # share of the next step's substrate temperature (decay x that input) is below rounding: its
+    # gain stays in the conductance, its state is not kept (the results are unchanged).
+    held = decay >= np.finfo(float).eps
     thermal = np.array([model.kappa, c.yield_scale, c.heat_capacity / dt, c.conveyor, 1.0 / c.washout_length,
                         dt, 1.0 / step, conductance, 1.0 / (c.heat_capacity / dt + conductance)])
     h = model.velocity_factor
     curve, mu_s = (np.zeros(TERMS), 0.0) if h is None else (h.kernel_params(), h.mu_static)
-    return KernelLaw(model.law, curve, mu_s, thermal, table, np.stack([decay, gain]))
+    return KernelLaw(model.law, curve, mu_s, thermal, table, np.stack([decay[held], gain[held]]))
 
 
 def thermal(kappa: float = KAPPA, ambient: float = 20.0) -> ThermalFriction:
