@@ -33,7 +33,6 @@ def test_diffusion_memory_is_one_over_sqrt_pi_t():
     assert lam.size <= 30
 
 
-
 @pytest.mark.parametrize("law", ["enhanced-thermal", "thermal"])
 def test_modes_that_decay_below_rounding_hold_no_state(law):
     """The kernel keeps the state of the modes whose per-step decay is at least the machine

@@ -271,21 +271,23 @@ def heat_steps(thermal, table, modes, fstate):
 
 
 @njit(cache=True, error_model='numpy', _nrt=False, inline='always')
-def thermal_contact(law, curve, mu_s, thermal, table, modes, u, y, normal, previous, fstate, i):
+def thermal_contact(law, curve, mu_s, thermal, table, u, y, normal, previous, fstate, i):
     """(friction force, state) at contact point i for a thermal law, at the temperature of the
     start of the step (Euphonics 9.6.2); leaves the sliding speed and the heat power in fstate
-    for heat_steps."""
+    for heat_steps (heat only where a loaded contact slips)."""
     m, _ = table_value(table, thermal[INV_T_STEP], fstate[i, TEMPERATURE])
     kappa = thermal[KAPPA]
     if law == LAW_THERMAL:
         f, st = solve_coulomb(kappa * m, u, y, normal)
         s = 0.0 if st == 0 else abs(u + y * f)
-        h = 1.0
     else:
         f, st, s = solve_rate_curve(curve, mu_s, u, y, normal * kappa * m, previous, fstate[i, SLIP])
-        h = abs(f) / (normal * kappa * m) if st != 0 and normal > 0.0 else 0.0     # h(|dv|) while slipping
     fstate[i, SLIP] = s
-    fstate[i, POWER] = thermal[P_CAL] * s * h if st != 0 and normal > 0.0 else 0.0
+    power = 0.0
+    if st != 0 and normal > 0.0:
+        h = 1.0 if law == LAW_THERMAL else abs(f) / (normal * kappa * m)     # the enhanced law's h(|dv|)
+        power = thermal[P_CAL] * s * h
+    fstate[i, POWER] = power
     return f, st
 
 
@@ -331,7 +333,7 @@ def simulate(v_bow, f_bow, share, adm, z0,
             u, normal = v_h - v_bow[n], f_bow[n] * share[i]
             if thermal_law:
                 temp = fstate[i, TEMPERATURE]
-                f, st = thermal_contact(law, curve, mu_s, thermal, table, modes, u, y, normal, state[i], fstate, i)
+                f, st = thermal_contact(law, curve, mu_s, thermal, table, u, y, normal, state[i], fstate, i)
             else:
                 f, st, _ = solve_rate_curve(curve, mu_s, u, y, normal, state[i], 0.0)
             state[i] = st

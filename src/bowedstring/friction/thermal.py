@@ -215,7 +215,7 @@ def _kernel_law(model: ThermalFriction, dt: float) -> KernelLaw:
     conductance = 1.0 / gain.sum()
     # A mode that decays below rounding within one step holds only the last step's input, and its
     # share of the next step's substrate temperature (decay x that input) is below rounding: its
-    # gain stays in the conductance, its state is not kept (the results are unchanged).
+    # gain stays in the conductance, its state is not kept (the results change below rounding).
     held = decay >= np.finfo(float).eps
     thermal = np.array([model.kappa, c.yield_scale, c.heat_capacity / dt, c.conveyor, 1.0 / c.washout_length,
                         dt, 1.0 / step, conductance, 1.0 / (c.heat_capacity / dt + conductance)])
