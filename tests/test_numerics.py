@@ -67,10 +67,8 @@ def test_bridge_force_peak_to_peak(ideal_string):
     back): the bridge force's peak-to-peak over the last 10 periods is that of the independent
     lossy delay loop's bridge force (2 Z0 times the wave it sends to the bridge, no tap:
     benchmarks/lossy_delay.py) on the same motion within 1 %: the bridge-force tap does not
-    overshoot. Both lie within 5 % of the ideal flyback 2 Z0 v_b / beta (Euphonics 9.2), 4.5 %
-    below it: on the ideal string the bridge-side Schelleng ripples are undamped, and the
-    sawtooth is a staircase of 1 / beta steps whose range depends on the step taken during the
-    slip (docs/model.md)."""
+    overshoot. Both lie within 5 % of the ideal flyback 2 Z0 v_b / beta (Euphonics 9.2), 4.6 %
+    below it: the ends' rounding of the corner (test below, docs/model.md)."""
     import lossy_delay  # noqa: PLC0415  (benchmarks/lossy_delay.py)
 
     beta, force = 0.1, 0.1
@@ -82,6 +80,29 @@ def test_bridge_force_peak_to_peak(ideal_string):
     y = loop.bridge_force[: run.bridge_force.size][-n:]
     assert np.ptp(x) == pytest.approx(np.ptp(y), rel=0.01)
     assert np.ptp(x) == pytest.approx(2 * ideal_string.impedance * SPEED / beta, rel=0.05)
+
+
+def test_bridge_force_peak_to_peak_approaches_helmholtz_as_the_corner_sharpens(ideal_string):
+    """The same motion (beta 0.1, 0.1 N): a plain lossy delay with sharp reflections (integer
+    delays, no end filter: the referee's scheme) gives a peak-to-peak within 2 % of
+    2 Z0 v_b / beta; the Schelleng ripples' staircase takes the rest. The package's ends round
+    the corner over two steps (the non-negative delay of constant variance 1/4, reflection.py),
+    which lengthens the slip and lowers the peak-to-peak; the deficit falls as the sample rate
+    rises (x1, x2, x4: measured 4.6, 3.3, 2.5 %)."""
+    import lossy_delay  # noqa: PLC0415  (benchmarks/lossy_delay.py)
+
+    beta, force = 0.1, 0.1
+    ideal = 2 * ideal_string.impedance * SPEED / beta
+    sharp = lossy_delay.simulate(beta, force / fmax.schelleng_fmax(ideal_string, beta), periods=73)
+    assert np.ptp(sharp.bridge_force[-6900:]) == pytest.approx(ideal, rel=0.02)
+    deficits = []
+    for k in (1, 2, 4):
+        rate = k * ideal_string.wave_speed / 0.002
+        run = bs.simulate(string=ideal_string, beta=beta, force=force, speed=SPEED, hairs=1, duration=0.5,
+                          sample_rate=rate)
+        deficits.append(1 - np.ptp(run.bridge_force[-int(10 * rate / ideal_string.f0):]) / ideal)
+    assert 0 < deficits[2] < deficits[1] < deficits[0] < 0.05
+    assert deficits[2] < 0.03
 
 
 @pytest.mark.parametrize("beta", [0.0617, 0.1])
