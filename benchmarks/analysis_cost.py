@@ -19,7 +19,7 @@ build_plan; this beta's reflection kernels already designed, as in a sweep after
 at each beta) and the rest (analysis, tails; before issue 13, Dataset and simulate's checks).
 Best of ``repeats`` per cell, averaged over the sample. The one-off designs of the reflection
 kernels (once per beta) are shown apart, and so is the store's writing of these cells' figures
-as one batch (process CPU time, the Zarr writes included). Only functions that every tree since issue 6 has (or
+as one batch in a new store (process CPU time, the Zarr writes included). Only functions that every tree since issue 6 has (or
 their fallbacks), so that the script runs on an older tree for an A/B.
 """
 
@@ -83,19 +83,30 @@ def sweep_cells(repeats: int) -> None:
 
 def store_writes(cells: list, repeats: int) -> float:
     """CPU time [s] per cell of storing the figures of ``cells`` in SWEEP's store as one batch
-    (the sweep's store.write, in the order run_sweep calls it; best of ``repeats``): process time,
-    as Zarr writes its chunks on a thread of its own."""
+    (the sweep's own writer: store.Writer, or on trees before session 9 store.write on the arrays
+    or the group), as a batch after a sweep's first: a new store per repeat, in which the same
+    figures were stored first for other cells (each cell's neighbour along the last axis), so that
+    the one-chunk arrays exist and the timed batch's per-cell chunks are new; best of
+    ``repeats``. Process time, as Zarr writes its chunks on a thread of its own."""
     import tempfile
 
     from bowedstring.sweep import store
 
     results = [(index, run_cell(SWEEP.arguments(index))) for index in cells]
-    with tempfile.TemporaryDirectory() as folder, store.session(f"{folder}/cost.zarr", SWEEP, SWEEP.validate()) as (group, _):
-        target = store.open_arrays(group) if hasattr(store, "open_arrays") else group    # trees before session 8: the group
-        times = []
-        for _ in range(repeats):
+    last = SWEEP.shape[-1]
+    earlier = [(index[:-1] + ((index[-1] + 1) % last,), figures) for index, figures in results]
+    times = []
+    for _ in range(repeats):
+        with tempfile.TemporaryDirectory() as folder, \
+                store.session(f"{folder}/cost.zarr", SWEEP, SWEEP.validate()) as (group, _):
+            if hasattr(store, "Writer"):
+                write = store.Writer(group).write
+            else:                                                # trees before session 9
+                target = store.open_arrays(group) if hasattr(store, "open_arrays") else group
+                write = lambda results: store.write(target, results)     # noqa: E731
+            write(earlier)
             t0 = time.process_time()
-            store.write(target, results)
+            write(results)
             times.append(time.process_time() - t0)
     return min(times) / len(cells)
 

@@ -28,7 +28,7 @@ from bowedstring import Bow, ParameterError, simulate
 from bowedstring.cli import app
 from bowedstring.errors import OutputError, StoreError
 from bowedstring.friction import friction_model
-from bowedstring.sweep import Sweep, load, parse_range, run_sweep, store
+from bowedstring.sweep import Sweep, execute, load, parse_range, run_sweep, store
 from bowedstring.sweep.cell import RESULTS, WAVE
 from bowedstring.sweep.grid import Axis
 
@@ -228,16 +228,18 @@ def test_a_full_disk_is_one_line_for_every_command(small_disk, finished_store, t
 
 
 def test_a_disk_filling_up_mid_sweep_keeps_the_cells_stored(tmp_path, monkeypatch):
+    """The third store of a sweep that stores every batch (FLUSH_S 0) finds the disk full."""
     path = tmp_path / "full.zarr"
-    write, calls = store.write, []
+    write, calls = store.Writer.write, []
 
-    def fill_up(group, results):
+    def fill_up(writer, results):
         calls.append(len(results))
         if len(calls) == 3:
             raise OSError(errno.ENOSPC, os.strerror(errno.ENOSPC))
-        write(group, results)
+        write(writer, results)
 
-    monkeypatch.setattr(store, "write", fill_up)
+    monkeypatch.setattr(execute, "FLUSH_S", 0.0)
+    monkeypatch.setattr(store.Writer, "write", fill_up)
     with pytest.raises(OutputError, match="no space left on device.*2 cells stored .* are kept, whole.*resume"):
         run_sweep(Sweep("sweep", (parse_range("force", "0.1:1:4"),), TINY), path, workers=1)
     monkeypatch.undo()

@@ -20,7 +20,7 @@ from bowedstring.cli import app
 from bowedstring.errors import ParameterError
 from bowedstring.plots.guettler import perfect_start_wedge
 from bowedstring.strings import preset
-from bowedstring.sweep import Sweep, fit_lines, load, parse_axis, parse_range, run_sweep
+from bowedstring.sweep import Sweep, execute, fit_lines, load, parse_axis, parse_range, run_sweep, store
 from bowedstring.sweep.cell import RESULTS, WAVE
 from bowedstring.sweep.schelleng import LINE_ATTRS, boundaries, schelleng_min_force
 
@@ -155,20 +155,44 @@ def test_rerun_of_a_finished_sweep_computes_nothing(reference, tmp_path):
 
 @pytest.mark.parametrize("workers", [1, 2])
 def test_interrupted_sweep_resumes_without_recomputing(reference, tmp_path, workers):
-    """Stopped (Ctrl-C) once its first batch, one cell, is stored: in this process, and on two
+    """Stopped (Ctrl-C) once its first cells are stored (the first store is at once: one batch
+    of one cell, or on two threads the batches completed by then): in this process, and on two
     threads, whose batches in flight are then dropped unstored."""
     _, ds = reference
     path = tmp_path / "interrupted.zarr"
+    stored = []
 
     def stop(cells):
+        stored.append(cells)
         raise KeyboardInterrupt
 
     with pytest.raises(KeyboardInterrupt):
         run_sweep(small_sweep(), path, workers=workers, advance=stop)
     done = int(zarr.open_group(path, mode="r")["done"][...].sum())
-    assert done == 1
+    assert done == stored[0] and 1 <= done <= (1 if workers == 1 else 2 * workers)     # the batches in flight
     report = run_sweep(small_sweep(), path, workers=1)
-    assert (report.found_done, report.computed) == (1, 8)
+    assert (report.found_done, report.computed) == (done, 9 - done)
+    same_results(load(path), ds)
+
+
+@pytest.mark.parametrize("flush_cells, stores", [(256, [1, 8]), (3, [1, 3, 3, 2])])
+def test_cells_are_stored_at_most_once_per_flush_time(reference, tmp_path, monkeypatch, flush_cells, stores):
+    """One cell per batch in this process: the first batch is stored at once, the others held
+    while the last store is under FLUSH_S old (here never: 1000 s) until FLUSH_CELLS are held or
+    the sweep ends; the store holds the same figures as one written batch by batch."""
+    _, ds = reference
+    calls, write = [], store.Writer.write
+
+    def counted(writer, results):
+        calls.append(len(results))
+        write(writer, results)
+
+    monkeypatch.setattr(execute, "FLUSH_S", 1000.0)
+    monkeypatch.setattr(execute, "FLUSH_CELLS", flush_cells)
+    monkeypatch.setattr(store.Writer, "write", counted)
+    path = tmp_path / "held.zarr"
+    run_sweep(small_sweep(), path, workers=1)
+    assert calls == stores
     same_results(load(path), ds)
 
 

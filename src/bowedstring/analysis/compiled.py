@@ -45,16 +45,34 @@ def _block_sum(a, lo, n):
     return res
 
 
+STACK = 64               # halvings of pairwise_sum: 2^64 elements would not fit in memory
+
+
+@njit(**JIT)
+def pairwise_stack():
+    """The work space of ``pairwise_sum_in``: (start, length, stage) rows of its explicit stack
+    and the partial sums, allocated once by a loop that sums many stretches."""
+    return np.empty((3, STACK), np.int64), np.empty(STACK + 1)
+
+
 @njit(**JIT)
 def pairwise_sum(a, lo, n):
-    """a[lo:lo + n].sum() as NumPy sums a contiguous float64 array, bit for bit: halves (the
-    first a multiple of 8 long) down to blocks of at most BLOCK (_block_sum), each pair of halves
-    added. Walked with an explicit stack (a recursive function does not load from Numba's cache)."""
+    """a[lo:lo + n].sum() as NumPy sums a contiguous float64 array, bit for bit (``pairwise_sum_in``)."""
     if n <= BLOCK:
         return _block_sum(a, lo, n)
-    depth = 64                                   # halvings: 2^64 elements would not fit in memory
-    start, length, stage = np.empty(depth, np.int64), np.empty(depth, np.int64), np.empty(depth, np.int64)
-    values = np.empty(depth + 1)
+    nodes, values = pairwise_stack()
+    return pairwise_sum_in(a, lo, n, nodes, values)
+
+
+@njit(**JIT)
+def pairwise_sum_in(a, lo, n, nodes, values):
+    """a[lo:lo + n].sum() in NumPy's order: halves (the first a multiple of 8 long) down to
+    blocks of at most BLOCK (_block_sum), each pair of halves added. Walked with an explicit
+    stack in ``nodes`` and ``values`` (``pairwise_stack``; a recursive function does not load
+    from Numba's cache, and a stack allocated per call cost more than the sum of a period)."""
+    if n <= BLOCK:
+        return _block_sum(a, lo, n)
+    start, length, stage = nodes[0], nodes[1], nodes[2]
     start[0], length[0], stage[0] = lo, n, 0
     top, count = 1, 0
     while top > 0:
@@ -67,6 +85,11 @@ def pairwise_sum(a, lo, n):
             continue
         half = size // 2
         half -= half % 8
+        if stage[node] == 0 and size - half <= BLOCK:       # both halves are blocks: no pushes
+            values[count] = _block_sum(a, start[node], half) + _block_sum(a, start[node] + half, size - half)
+            count += 1
+            top -= 1
+            continue
         if stage[node] == 2:                     # both halves summed: add them
             values[count - 2] += values[count - 1]
             count -= 1
@@ -325,20 +348,27 @@ def fold(x, fs, period, bins):
 @njit(**JIT)
 def period_levels(x, speed, edges):
     """(RMS of ``x`` with its mean removed, mean |``speed``|) over each period [edges[k],
-    edges[k + 1]) (waveform.amplitude_trend: np.add.reduceat's sums, bit for bit)."""
+    edges[k + 1]) (waveform.amplitude_trend: np.add.reduceat's sums, bit for bit). A period's
+    squares and magnitudes are made in a buffer of one period, which stays in the cache."""
     centre = mean(x)
     n = edges.size - 1
     rms, v = np.empty(n), np.empty(n)
-    squares = np.empty(edges[n])
-    magnitudes = np.empty(edges[n])
-    for k in range(edges[n]):
-        deviation = x[k] - centre
-        squares[k] = deviation * deviation      # as NumPy's ** 2 (not a call of pow)
-        magnitudes[k] = abs(speed[k])
+    longest = 0
+    for k in range(n):
+        longest = max(longest, edges[k + 1] - edges[k])
+    squares = np.empty(longest)
+    magnitudes = np.empty(longest)
+    nodes, values = pairwise_stack()
     for k in range(n):
         lo, length = edges[k], edges[k + 1] - edges[k]
-        rms[k] = np.sqrt((squares[lo] + pairwise_sum(squares, lo + 1, length - 1)) / length)
-        v[k] = (magnitudes[lo] + pairwise_sum(magnitudes, lo + 1, length - 1)) / length
+        period, speeds = x[lo:lo + length], speed[lo:lo + length]        # slices: loops that vectorise
+        for i in range(length):
+            deviation = period[i] - centre
+            squares[i] = deviation * deviation      # as NumPy's ** 2 (not a call of pow)
+        for i in range(length):
+            magnitudes[i] = abs(speeds[i])
+        rms[k] = np.sqrt((squares[0] + pairwise_sum_in(squares, 1, length - 1, nodes, values)) / length)
+        v[k] = (magnitudes[0] + pairwise_sum_in(magnitudes, 1, length - 1, nodes, values)) / length
     return rms, v
 
 

@@ -15,7 +15,8 @@
 
 Cells go to the workers in batches (BATCHES_PER_WORKER per worker, at most MAX_BATCH cells) so
 that the per-task overhead stays small against the cells' run time; a few batches per worker are
-kept in flight, and this process stores each batch as it completes.
+kept in flight, and this process stores the completed batches at most once every FLUSH_S
+seconds (``_Flushes``: the first at once; a crash loses at most the cells of the last FLUSH_S).
 """
 
 from __future__ import annotations
@@ -50,6 +51,8 @@ ADDRESS = re.compile(r"^((tcp|tls|ws|wss|ucx|inproc)://)?[A-Za-z0-9_.\-\[\]:]*[A
 WORKERS_PER_CORE = 8
 BATCHES_PER_WORKER = 16
 MAX_BATCH = 64
+FLUSH_S = 2.0               # s: completed cells are stored at most about this often (_Flushes)
+FLUSH_CELLS = 256           # cells held before they are stored, however recent the last store
 
 
 class InProcess(Executor):
@@ -236,37 +239,36 @@ def run_sweep(sweep: Sweep, path: str | Path, workers: int | None = None, schedu
 
 def _compute(sweep: Sweep, todo: list, pool: Executor, slots: int, group, path, advance, found: int,
              new: bool) -> int:
-    """Run the cells ``todo`` on ``pool`` and store each batch as it completes; the cells written.
-    A ``new`` store is removed again if it stops before its first cell is stored."""
+    """Run the cells ``todo`` on ``pool`` and store the completed batches (``_Flushes``); the
+    cells written. A ``new`` store is removed again if it stops before its first cell is stored."""
     window = 1 if isinstance(pool, InProcess) else 2 * slots          # batches in flight
-    pending, written = set(), 0
-    arrays = store.open_arrays(group)
+    pending = set()
+    flushes = _Flushes(store.Writer(group), advance)
 
     def collect(limit: int) -> None:
-        """Store completed batches until at most ``limit`` are pending."""
-        nonlocal written
+        """Take in completed batches until at most ``limit`` are pending, storing them when due."""
         while len(pending) > limit:
-            finished, _ = wait(pending, return_when=FIRST_COMPLETED)
+            finished, _ = wait(pending, timeout=flushes.due_in(), return_when=FIRST_COMPLETED)
             for future in finished:
                 pending.discard(future)
-                results = future.result()
-                store.write(arrays, results)
-                written += len(results)
-                if advance:
-                    advance(len(results))
+                flushes.add(future.result())
+            flushes.store_if_due()
 
     def kept() -> str:
-        return f"the {found + written} cells stored in {path} are kept, whole"
+        return f"the {found + flushes.written} cells stored in {path} are kept, whole"
 
     try:
         for batch in batches([(i, sweep.arguments(i)) for i in todo], slots):
             pending.add(pool.submit(run_batch, batch))
             collect(window - 1)
         collect(0)
+        flushes.store()
     except BaseException as e:
         for future in pending:
             future.cancel()
-        if new and written == 0:
+        if not isinstance(e, OSError):
+            flushes.store_quietly()                 # the cells finished before the error are kept too
+        if new and flushes.written == 0:
             shutil.rmtree(path, ignore_errors=True)
         if isinstance(e, OSError):
             raise OutputError(path, f"could not be written ({describe_os_error(e)}); {kept()}; "
@@ -275,4 +277,48 @@ def _compute(sweep: Sweep, todo: list, pool: Executor, slots: int, group, path, 
             raise StoreError(f"the sweep stopped: its workers or Dask scheduler were lost ({type(e).__name__}: "
                              f"{e or 'cancelled'}); {kept()}; run the same command to resume") from None
         raise
-    return written
+    return flushes.written
+
+
+class _Flushes:
+    """Completed cells on their way to the store: a batch is stored at once when nothing was
+    stored in the last FLUSH_S seconds (the sweep's first batch, too), else held until
+    FLUSH_S seconds have passed since the last store or FLUSH_CELLS cells are held. So the store
+    is written at most about once per FLUSH_S (each write rewrites its one-chunk figure arrays
+    whole, about 1 ms each: store.Writer), and a crash loses at most the cells finished in the
+    last FLUSH_S seconds; an error other than the store's own stores what is held first."""
+
+    def __init__(self, writer, advance):
+        self.writer, self.advance = writer, advance
+        self.held: list = []
+        self.written = 0
+        self.last = -math.inf                       # time.monotonic() of the last store
+
+    def add(self, results: list) -> None:
+        self.held += results
+
+    def due_in(self) -> float | None:
+        """Seconds until the cells held are due (None: none held; wait for a batch)."""
+        return max(0.0, self.last + FLUSH_S - time.monotonic()) if self.held else None
+
+    def store_if_due(self) -> None:
+        if self.held and (len(self.held) >= FLUSH_CELLS or self.due_in() == 0.0):
+            self.store()
+
+    def store(self) -> None:
+        """Store the cells held (if any), then report them (``advance``)."""
+        if not self.held:
+            return
+        results, self.held = self.held, []
+        self.writer.write(results)
+        self.last = time.monotonic()
+        self.written += len(results)
+        if self.advance:
+            self.advance(len(results))
+
+    def store_quietly(self) -> None:
+        """``store`` while the sweep stops for another error, which is the one to report."""
+        try:
+            self.store()
+        except Exception:       # noqa: BLE001 (the store's own error: the cells stored before are kept)
+            pass

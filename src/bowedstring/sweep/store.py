@@ -16,9 +16,10 @@ What a reader may rely on (docs/reliability.md):
   drops the lock when the process ends, however it ends, so a killed sweep never leaves the
   store locked;
 * a cell marked done has its data: Zarr 3's local store writes each chunk to a temporary file
-  and renames it into place, so every chunk is old or new, never torn; ``write`` stores a
-  batch's figures, then its waveforms, then its done flags, and the lock rules out a second
-  writer's read-modify-write of the same chunks, so ``done`` never runs ahead of the data;
+  and renames it into place, so every chunk is old or new, never torn; ``Writer.write`` stores
+  a batch's figures, then its waveforms, then its done flags, and the lock rules out a second
+  writer of the same chunks (the writer keeps the one-chunk arrays in memory and writes them
+  whole), so ``done`` never runs ahead of the data;
 * damage is found, not believed: ``verify`` reads every chunk; a done cell whose figures,
   waveform or maps are missing or unreadable counts as not done; ``session`` repairs before resuming, so
   those cells are recomputed; ``load`` refuses a damaged store with what to run.
@@ -55,6 +56,7 @@ WAVE_DIM = "wave_sample"
 MAP_DIMS = ("map_sample", "point")
 FINISHED = "finished"          # attribute: UTC date at which every cell was done and the finishing steps ran
 FLAGS = "done"
+UNCOMPRESSED = {"compressors": None}    # the data arrays' chunks: raw little-endian values (see _arrays)
 REPAIR_HINT = "run `bowedstring sweep-repair {path}`, then the same sweep command to recompute the lost cells"
 
 
@@ -149,7 +151,10 @@ def _differences(held: dict, asked: dict) -> str:
 
 
 def _arrays(dims: list, shape: tuple) -> dict:
-    """name -> create_array keywords of every data array of a store over ``dims`` x ``shape``."""
+    """name -> create_array keywords of every data array of a store over ``dims`` x ``shape``.
+    The chunks are not compressed (UNCOMPRESSED): Zarr's compressor is a step of its own per
+    chunk, which cost as much CPU time as the rest of writing a cell's waveform and maps
+    (benchmarks/RESULTS.md, "Session 9: outside the kernel"), for chunks of a few kB each."""
     from ..analysis import REGIMES
 
     specs = {}
@@ -158,12 +163,12 @@ def _arrays(dims: list, shape: tuple) -> dict:
             attrs = attrs | {"flag_values": list(range(len(REGIMES))), "flag_meanings": " ".join(REGIMES),
                              "comment": "-1: not computed yet"}
         specs[name] = dict(shape=shape, chunks=shape, dtype=dtype, fill_value=fill, dimension_names=dims,
-                           attributes=attrs)
+                           attributes=attrs, **UNCOMPRESSED)
     name, dtype, attrs = WAVE
     specs[name] = dict(shape=shape + (WAVE_SAMPLES,), chunks=(1,) * len(shape) + (WAVE_SAMPLES,), dtype=dtype,
-                       fill_value=np.nan, dimension_names=dims + [WAVE_DIM], attributes=attrs)
+                       fill_value=np.nan, dimension_names=dims + [WAVE_DIM], attributes=attrs, **UNCOMPRESSED)
     specs[FLAGS] = dict(shape=shape, chunks=shape, dtype="bool", fill_value=False, dimension_names=dims,
-                        attributes={"long_name": "cell computed and stored"})
+                        attributes={"long_name": "cell computed and stored"}, **UNCOMPRESSED)
     return specs
 
 
@@ -205,7 +210,8 @@ def _create_maps(group: zarr.Group, sweep: Sweep, dims: list, shape: tuple) -> N
     for name, (dtype, fill, attrs) in MAPS.items():
         if name != "temperature_tail" or thermal:
             group.create_array(name, shape=shape + (MAP_SAMPLES, points), chunks=(1,) * len(shape) + (MAP_SAMPLES, points),
-                               dtype=dtype, fill_value=fill, dimension_names=dims + list(MAP_DIMS), attributes=attrs)
+                               dtype=dtype, fill_value=fill, dimension_names=dims + list(MAP_DIMS), attributes=attrs,
+                               **UNCOMPRESSED)
 
 
 @contextmanager
@@ -244,23 +250,30 @@ def remove(path: str | Path) -> None:
     shutil.rmtree(path)
 
 
-def open_arrays(group: zarr.Group) -> dict:
-    """The store's arrays by name (zarr.Array), each one's metadata read once, for ``write`` batch
-    after batch (opening them by name costs a metadata read each, 1-3 ms)."""
-    return dict(group.arrays())
+class Writer:
+    """Stores completed cells in a store that ``session`` holds (so no other writer changes it):
+    each cell's figures, then their waveforms and maps, then their done flags, the order a reader
+    relies on (module docstring). The arrays are opened once (a metadata read each, 1-3 ms), and
+    the one-chunk arrays (the figures of cell.RESULTS and ``done``) are read once, when the
+    writer is made, kept here and written whole at each ``write``: none is read back, changed and
+    rewritten per batch."""
 
+    def __init__(self, group: zarr.Group):
+        self.arrays = dict(group.arrays())
+        self.grids = {name: self.arrays[name][...] for name in (*RESULTS, FLAGS)}
 
-def write(arrays: dict, results: list[tuple[tuple, dict]]) -> None:
-    """Store the figures of completed cells, then their waveforms, then mark them done (the
-    order a reader relies on: module docstring). ``arrays``: the store's, ``open_arrays``."""
-    where = tuple(np.array(i) for i in zip(*(index for index, _ in results)))
-    for name, (dtype, _, _) in RESULTS.items():
-        arrays[name].vindex[where] = np.array([r[name] for _, r in results], dtype=dtype)
-    for name in (WAVE[0], *MAPS):
-        records = [(index, r[name]) for index, r in results if name in r]
-        if records and name in arrays:          # stores made before the maps have none
-            _write_records(arrays[name], records)
-    arrays[FLAGS].vindex[where] = True
+    def write(self, results: list[tuple[tuple, dict]]) -> None:
+        """Store the figures of ``results``, (cell index, cell.figures) pairs, and mark them done."""
+        where = tuple(np.array(i) for i in zip(*(index for index, _ in results)))
+        for name, (dtype, _, _) in RESULTS.items():
+            self.grids[name][where] = np.array([r[name] for _, r in results], dtype=dtype)
+            self.arrays[name][...] = self.grids[name]
+        for name in (WAVE[0], *MAPS):
+            records = [(index, r[name]) for index, r in results if name in r]
+            if records and name in self.arrays:          # stores made before the maps have none
+                _write_records(self.arrays[name], records)
+        self.grids[FLAGS][where] = True                  # only now: the data of these cells is stored
+        self.arrays[FLAGS][...] = self.grids[FLAGS]
 
 
 def _write_records(array: zarr.Array, records: list[tuple[tuple, np.ndarray]]) -> None:
