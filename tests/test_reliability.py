@@ -460,17 +460,22 @@ def test_a_malformed_scheduler_address_fails_at_once():
 
 def test_local_workers_are_threads_of_the_sweep():
     """Local workers are threads of the sweep's own process (sweep/execute.py): each runs there,
-    and none is a child process, so a sweep that is killed leaves no worker running (before
-    they were spawned processes, which had to watch their parent to end with it)."""
+    and opening them starts no child process, so a sweep that is killed leaves no worker running
+    (before they were spawned processes, which had to watch their parent to end with it). The
+    children are compared with those this process had before (none may be new): an earlier test's Dask
+    LocalCluster leaves multiprocessing's resource tracker, a child of the interpreter that ends
+    with it (it failed the test when the Dask test ran first in the same session)."""
     import psutil
 
     from bowedstring.sweep.execute import executor
 
     me = psutil.Process()
+    before = {p.pid for p in me.children(recursive=True)}
     with executor(workers=2) as (pool, slots):
-        seen = [f.result() for f in [pool.submit(lambda: (os.getpid(), me.children(recursive=True)))
+        seen = [f.result() for f in [pool.submit(lambda: (os.getpid(), {p.pid for p in me.children(recursive=True)}))
                                      for _ in range(2 * slots)]]
-    assert slots == 2 and seen == [(os.getpid(), [])] * 4
+    assert slots == 2 and [pid for pid, _ in seen] == [os.getpid()] * 4
+    assert all(children <= before for _, children in seen)           # no process started (some may have ended)
 
 
 # --- 10. provenance ------------------------------------------------------------------------------
