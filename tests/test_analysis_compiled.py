@@ -116,6 +116,17 @@ def test_dot_products_and_line_fits_to_rounding():
     assert trend == pytest.approx(np.polyfit(np.arange(20), 20 * np.log10(rms), 1)[0], rel=ROUNDING)
 
 
+def test_autocorrelation_at_any_lags_to_rounding():
+    """The normalised autocorrelation at lags that run in fours (summed four at a time), in
+    shorter runs and alone, and at a lag beyond the record's middle, against np.dot's, to ROUNDING."""
+    y = np.random.default_rng(5).standard_normal(300) + 0.5
+    lags = np.array([3, 5, 6, 7, 8, 9, 10, 11, 12, 13, 20, 21, 250])
+    z = y - y.mean()
+    by_numpy = [np.dot(z[:z.size - k], z[k:]) / np.sqrt(np.dot(z[:z.size - k], z[:z.size - k]) * np.dot(z[k:], z[k:]))
+                for k in lags]
+    np.testing.assert_allclose(compiled.autocorrelation(y, lags), by_numpy, rtol=ROUNDING)
+
+
 def test_lowpass_has_the_butterworth_gain_away_from_the_ends():
     """pitch.lowpass on harmonics of f0 (one below, one at and one above its cutoff 10 f0): away
     from the ends each comes out scaled by the two-pass 4th-order Butterworth gain

@@ -372,34 +372,72 @@ def period_levels(x, speed, edges):
     return rms, v
 
 
-@njit(cache=True, nogil=True, error_model="numpy", fastmath={"reassoc"})
-def _lagged_dot(y, lag, length):
-    """sum y[k] y[k + lag] over k < ``length``, in whatever order vectorises (as BLAS's)."""
-    a, b = y[:length], y[lag:lag + length]           # slices: plain indices, which vectorise
+FAST_SUMS = {"cache": True, "nogil": True, "error_model": "numpy", "fastmath": {"reassoc"}}
+LAGS = 4                 # lags whose dot products one pass over the record sums together (_four_lags)
+
+
+@njit(**FAST_SUMS)
+def _lagged_dot(y, lag, length, first=0):
+    """sum y[k] y[k + lag] over ``first`` <= k < ``length``, in whatever order vectorises (as BLAS's)."""
+    a, b = y[first:length], y[first + lag:lag + length]      # slices: plain indices, which vectorise
     dot = 0.0
-    for k in range(length):
+    for k in range(length - first):
         dot += a[k] * b[k]
     return dot
+
+
+@njit(**FAST_SUMS)
+def _four_lags(y, lag, length):
+    """(sum y[k] y[k + lag + j] over k < ``length``, j = 0, 1, 2, 3): LAGS dot products in one
+    pass, each y[k] loaded once for all four (twice as fast as four passes), in whatever order
+    vectorises."""
+    a = y[:length]
+    b0, b1, b2, b3 = y[lag:lag + length], y[lag + 1:lag + 1 + length], y[lag + 2:lag + 2 + length], \
+        y[lag + 3:lag + 3 + length]
+    d0, d1, d2, d3 = 0.0, 0.0, 0.0, 0.0
+    for k in range(length):
+        v = a[k]
+        d0 += v * b0[k]
+        d1 += v * b1[k]
+        d2 += v * b2[k]
+        d3 += v * b3[k]
+    return d0, d1, d2, d3
 
 
 @njit(**JIT)
 def autocorrelation(x, lags):
     """periods.periodicity's normalised autocorrelation of ``x`` (mean removed) at each of
-    ``lags`` (0 where the overlap has no energy)."""
+    ``lags`` (0 where the overlap has no energy). Runs of LAGS consecutive lags share one pass
+    over ``x`` for their dot products (``_four_lags``, over the shortest overlap of the four,
+    each then completed over its own)."""
     n = x.size
     centre = mean(x)
     y = x - centre
     energy = np.zeros(n + 1)
     for k in range(n):
         energy[k + 1] = energy[k] + y[k] * y[k]
+    dots = np.empty(lags.size)
+    m = 0
+    while m < lags.size:
+        lag = lags[m]
+        run = 1                                      # consecutive lags from m, up to LAGS
+        while run < LAGS and m + run < lags.size and lags[m + run] == lag + run:
+            run += 1
+        if run == LAGS and n - lag - LAGS + 1 > 0:
+            common = n - lag - LAGS + 1
+            four = _four_lags(y, lag, common)
+            for j in range(LAGS):
+                dots[m + j] = four[j] + _lagged_dot(y, lag + j, n - lag - j, common)
+            m += LAGS
+        else:
+            dots[m] = _lagged_dot(y, lag, n - lag)
+            m += 1
     r = np.zeros(lags.size)
     for m in range(lags.size):
-        lag = lags[m]
-        length = n - lag
-        dot = _lagged_dot(y, lag, length)
-        norm = np.sqrt(energy[length] * (energy[n] - energy[lag]))
+        length = n - lags[m]
+        norm = np.sqrt(energy[length] * (energy[n] - energy[lags[m]]))
         if norm > 0:
-            r[m] = dot / norm
+            r[m] = dots[m] / norm
     return r
 
 

@@ -122,8 +122,7 @@ def analyze(run, criteria: Criteria | None = None, **options) -> Analysis:
     rec = Record.from_run(run, nominal)
     fs, t0 = rec.sample_rate, 1.0 / rec.f0
     n = rec.bridge_force.size
-    polarity = 1.0 if rec.bow_velocity[-1] >= 0 else -1.0     # flybacks fall when bowing in +x
-    force = polarity * rec.bridge_force
+    force = rec.bridge_force if rec.bow_velocity[-1] >= 0 else -rec.bridge_force     # flybacks fall when bowing in +x
 
     # periodicity over the longest window, on the low-passed force
     n_long = min(n, int(np.ceil(nominal * t0 * fs)))
