@@ -19,7 +19,8 @@ build_plan; this beta's reflection kernels already designed, as in a sweep after
 at each beta) and the rest (analysis, tails; before issue 13, Dataset and simulate's checks).
 Best of ``repeats`` per cell, averaged over the sample. The one-off designs of the reflection
 kernels (once per beta) are shown apart, and so is the store's writing of these cells' figures
-as one batch in a new store (process CPU time, the Zarr writes included). Only functions that every tree since issue 6 has (or
+(process CPU time, the Zarr writes included), as a cost per store (the one-chunk arrays) and
+per cell (its waveform and maps): a sweep stores its completed cells at most every 2 s. Only functions that every tree since issue 6 has (or
 their fallbacks), so that the script runs on an older tree for an A/B.
 """
 
@@ -73,18 +74,19 @@ def sweep_cells(repeats: int) -> None:
         total["cell"] += t_cell
         total["outside"] += t_outside
     per = {k: v / len(cells) * 1e3 for k, v in total.items()}
-    per["store"] = store_writes(cells, repeats) * 1e3
+    per["store"], per["store per cell"] = (t * 1e3 for t in store_writes(cells, repeats))
     print(f"\n{len(cells)} cells of the 20 x 20 friction-curve sweep, ms per cell (CPU, best of {repeats}):")
     print(f"{'cell':>8} {'kernel':>8} {'outside':>8} {'plan':>8} {'rest':>8}   {'designs (once per beta)':>24}"
-          f" {'store writes':>13}")
+          f" {'store: per store':>17} {'per cell':>9}")
     print(f"{per['cell']:8.1f} {per['kernel']:8.1f} {per['outside']:8.2f} {per['plan']:8.2f} "
-          f"{per['outside'] - per['plan']:8.2f}   {per['designs']:24.0f} {per['store']:13.2f}")
+          f"{per['outside'] - per['plan']:8.2f}   {per['designs']:24.0f} {per['store']:17.2f} {per['store per cell']:9.2f}")
 
 
-def store_writes(cells: list, repeats: int) -> float:
-    """CPU time [s] per cell of storing the figures of ``cells`` in SWEEP's store as one batch
+def store_writes(cells: list, repeats: int) -> tuple[float, float]:
+    """CPU time [s] of storing the figures of ``cells`` in SWEEP's store, (per store, per cell):
+    all but the first as one batch, then the first alone, so that t = per store + n per cell
     (the sweep's own writer: store.Writer, or on trees before session 9 store.write on the arrays
-    or the group), as a batch after a sweep's first: a new store per repeat, in which the same
+    or the group), after a sweep's first batch: a new store per repeat, in which the same
     figures were stored first for other cells (each cell's neighbour along the last axis), so that
     the one-chunk arrays exist and the timed batch's per-cell chunks are new; best of
     ``repeats``. Process time, as Zarr writes its chunks on a thread of its own."""
@@ -106,9 +108,13 @@ def store_writes(cells: list, repeats: int) -> float:
                 write = lambda results: store.write(target, results)     # noqa: E731
             write(earlier)
             t0 = time.process_time()
-            write(results)
-            times.append(time.process_time() - t0)
-    return min(times) / len(cells)
+            write(results[1:])
+            t1 = time.process_time()
+            write(results[:1])
+            times.append((t1 - t0, time.process_time() - t1))
+    many, one = (min(t[k] for t in times) for k in (0, 1))
+    per_cell = (many - one) / (len(cells) - 2)
+    return one - per_cell, per_cell
 
 
 class recorded:

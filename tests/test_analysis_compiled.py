@@ -37,9 +37,10 @@ def test_sums_are_numpys_bit_for_bit():
     edges = np.round(np.arange(70) * 688.37).astype(np.int64)
     lengths = np.diff(edges)
     y = x - x.mean()
-    rms, v = compiled.period_levels(x, speed, edges)
-    np.testing.assert_array_equal(rms, np.sqrt(np.add.reduceat(y[:edges[-1]] ** 2, edges[:-1]) / lengths))
-    np.testing.assert_array_equal(v, np.add.reduceat(np.abs(speed[:edges[-1]]), edges[:-1]) / lengths)
+    for speed in (speed, np.full(x.size, 0.05)):          # the constant one: each length's mean summed once
+        rms, v = compiled.period_levels(x, speed, edges)
+        np.testing.assert_array_equal(rms, np.sqrt(np.add.reduceat(y[:edges[-1]] ** 2, edges[:-1]) / lengths))
+        np.testing.assert_array_equal(v, np.add.reduceat(np.abs(speed[:edges[-1]]), edges[:-1]) / lengths)
 
 
 def hand_record() -> Record:

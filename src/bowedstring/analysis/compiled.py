@@ -346,10 +346,21 @@ def fold(x, fs, period, bins):
 
 
 @njit(**JIT)
+def _all_equal(a, n):
+    """Whether a[:n] holds one value throughout (a constant bow speed)."""
+    same = True
+    for k in range(1, n):
+        same &= a[k] == a[0]
+    return same
+
+
+@njit(**JIT)
 def period_levels(x, speed, edges):
     """(RMS of ``x`` with its mean removed, mean |``speed``|) over each period [edges[k],
     edges[k + 1]) (waveform.amplitude_trend: np.add.reduceat's sums, bit for bit). A period's
-    squares and magnitudes are made in a buffer of one period, which stays in the cache."""
+    squares and magnitudes are made in a buffer of one period, which stays in the cache; under a
+    constant ``speed`` the mean speed of a period depends on its length alone, and is summed
+    once per length."""
     centre = mean(x)
     n = edges.size - 1
     rms, v = np.empty(n), np.empty(n)
@@ -359,16 +370,22 @@ def period_levels(x, speed, edges):
     squares = np.empty(longest)
     magnitudes = np.empty(longest)
     nodes, values = pairwise_stack()
+    constant = _all_equal(speed, edges[n])
+    by_length = np.full(longest + 1, -1.0)          # constant speed: the mean speed of a period of each length
     for k in range(n):
         lo, length = edges[k], edges[k + 1] - edges[k]
         period, speeds = x[lo:lo + length], speed[lo:lo + length]        # slices: loops that vectorise
         for i in range(length):
             deviation = period[i] - centre
             squares[i] = deviation * deviation      # as NumPy's ** 2 (not a call of pow)
+        rms[k] = np.sqrt((squares[0] + pairwise_sum_in(squares, 1, length - 1, nodes, values)) / length)
+        if constant and by_length[length] >= 0:
+            v[k] = by_length[length]
+            continue
         for i in range(length):
             magnitudes[i] = abs(speeds[i])
-        rms[k] = np.sqrt((squares[0] + pairwise_sum_in(squares, 1, length - 1, nodes, values)) / length)
         v[k] = (magnitudes[0] + pairwise_sum_in(magnitudes, 1, length - 1, nodes, values)) / length
+        by_length[length] = v[k]
     return rms, v
 
 
