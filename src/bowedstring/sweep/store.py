@@ -152,9 +152,9 @@ def _differences(held: dict, asked: dict) -> str:
 
 def _arrays(dims: list, shape: tuple) -> dict:
     """name -> create_array keywords of every data array of a store over ``dims`` x ``shape``.
-    The chunks are not compressed (UNCOMPRESSED): Zarr's compressor is a step of its own per
-    chunk, which cost as much CPU time as the rest of writing a cell's waveform and maps
-    (benchmarks/RESULTS.md, "Session 9: outside the kernel"), for chunks of a few kB each."""
+    The chunks are not compressed (UNCOMPRESSED): Zarr's compressor, a step of its own per
+    chunk, cost 10-20 % of the CPU time of storing a cell's waveform and maps, for a store 1.8
+    times smaller (benchmarks/RESULTS.md, "Session 9: outside the kernel")."""
     from ..analysis import REGIMES
 
     specs = {}
