@@ -128,7 +128,7 @@ def test_cells_on_threads_equal_single_runs_bit_for_bit(tmp_path):
 
 def test_a_sweep_over_hairs_stores_each_cells_maps_on_its_own_points(tmp_path):
     """The store's maps have as many points as the most hairs of the grid: a batch written
-    together (store.write) puts each cell's states and temperatures on its own points, the
+    together (store.Writer.write) puts each cell's states and temperatures on its own points, the
     others left as NO_POINT and NaN, and its waveform whole, as its own simulate call gives them."""
     from bowedstring import simulate
     from bowedstring.sweep.cell import NO_POINT, figures
