@@ -37,9 +37,10 @@ def test_sums_are_numpys_bit_for_bit():
     edges = np.round(np.arange(70) * 688.37).astype(np.int64)
     lengths = np.diff(edges)
     y = x - x.mean()
-    rms, v = compiled.period_levels(x, speed, edges)
-    np.testing.assert_array_equal(rms, np.sqrt(np.add.reduceat(y[:edges[-1]] ** 2, edges[:-1]) / lengths))
-    np.testing.assert_array_equal(v, np.add.reduceat(np.abs(speed[:edges[-1]]), edges[:-1]) / lengths)
+    for speed in (speed, np.full(x.size, 0.05)):          # the constant one: each length's mean summed once
+        rms, v = compiled.period_levels(x, speed, edges)
+        np.testing.assert_array_equal(rms, np.sqrt(np.add.reduceat(y[:edges[-1]] ** 2, edges[:-1]) / lengths))
+        np.testing.assert_array_equal(v, np.add.reduceat(np.abs(speed[:edges[-1]]), edges[:-1]) / lengths)
 
 
 def hand_record() -> Record:
@@ -114,6 +115,17 @@ def test_dot_products_and_line_fits_to_rounding():
     assert trend == pytest.approx(-0.01 * 20 * np.log10(np.e), rel=0.01)
     rms = np.sqrt(np.add.reduceat((x - x.mean()) ** 2, np.arange(0, x.size, 700)) / 700)
     assert trend == pytest.approx(np.polyfit(np.arange(20), 20 * np.log10(rms), 1)[0], rel=ROUNDING)
+
+
+def test_autocorrelation_at_any_lags_to_rounding():
+    """The normalised autocorrelation at lags that run in fours (summed four at a time), in
+    shorter runs and alone, and at a lag beyond the record's middle, against np.dot's, to ROUNDING."""
+    y = np.random.default_rng(5).standard_normal(300) + 0.5
+    lags = np.array([3, 5, 6, 7, 8, 9, 10, 11, 12, 13, 20, 21, 250])
+    z = y - y.mean()
+    by_numpy = [np.dot(z[:z.size - k], z[k:]) / np.sqrt(np.dot(z[:z.size - k], z[:z.size - k]) * np.dot(z[k:], z[k:]))
+                for k in lags]
+    np.testing.assert_allclose(compiled.autocorrelation(y, lags), by_numpy, rtol=ROUNDING)
 
 
 def test_lowpass_has_the_butterworth_gain_away_from_the_ends():

@@ -28,7 +28,7 @@ from bowedstring import Bow, ParameterError, simulate
 from bowedstring.cli import app
 from bowedstring.errors import OutputError, StoreError
 from bowedstring.friction import friction_model
-from bowedstring.sweep import Sweep, load, parse_range, run_sweep, store
+from bowedstring.sweep import Sweep, execute, load, parse_range, run_sweep, store
 from bowedstring.sweep.cell import RESULTS, WAVE
 from bowedstring.sweep.grid import Axis
 
@@ -228,16 +228,18 @@ def test_a_full_disk_is_one_line_for_every_command(small_disk, finished_store, t
 
 
 def test_a_disk_filling_up_mid_sweep_keeps_the_cells_stored(tmp_path, monkeypatch):
+    """The third store of a sweep that stores every batch (FLUSH_S 0) finds the disk full."""
     path = tmp_path / "full.zarr"
-    write, calls = store.write, []
+    write, calls = store.Writer.write, []
 
-    def fill_up(group, results):
+    def fill_up(writer, results):
         calls.append(len(results))
         if len(calls) == 3:
             raise OSError(errno.ENOSPC, os.strerror(errno.ENOSPC))
-        write(group, results)
+        write(writer, results)
 
-    monkeypatch.setattr(store, "write", fill_up)
+    monkeypatch.setattr(execute, "FLUSH_S", 0.0)
+    monkeypatch.setattr(store.Writer, "write", fill_up)
     with pytest.raises(OutputError, match="no space left on device.*2 cells stored .* are kept, whole.*resume"):
         run_sweep(Sweep("sweep", (parse_range("force", "0.1:1:4"),), TINY), path, workers=1)
     monkeypatch.undo()
@@ -458,17 +460,22 @@ def test_a_malformed_scheduler_address_fails_at_once():
 
 def test_local_workers_are_threads_of_the_sweep():
     """Local workers are threads of the sweep's own process (sweep/execute.py): each runs there,
-    and none is a child process, so a sweep that is killed leaves no worker running (before
-    they were spawned processes, which had to watch their parent to end with it)."""
+    and opening them starts no child process, so a sweep that is killed leaves no worker running
+    (before they were spawned processes, which had to watch their parent to end with it). The
+    children are compared with those this process had before (none may be new): an earlier test's Dask
+    LocalCluster leaves multiprocessing's resource tracker, a child of the interpreter that ends
+    with it (it failed the test when the Dask test ran first in the same session)."""
     import psutil
 
     from bowedstring.sweep.execute import executor
 
     me = psutil.Process()
+    before = {p.pid for p in me.children(recursive=True)}
     with executor(workers=2) as (pool, slots):
-        seen = [f.result() for f in [pool.submit(lambda: (os.getpid(), me.children(recursive=True)))
+        seen = [f.result() for f in [pool.submit(lambda: (os.getpid(), {p.pid for p in me.children(recursive=True)}))
                                      for _ in range(2 * slots)]]
-    assert slots == 2 and seen == [(os.getpid(), [])] * 4
+    assert slots == 2 and [pid for pid, _ in seen] == [os.getpid()] * 4
+    assert all(children <= before for _, children in seen)           # no process started (some may have ended)
 
 
 # --- 10. provenance ------------------------------------------------------------------------------

@@ -45,16 +45,34 @@ def _block_sum(a, lo, n):
     return res
 
 
+STACK = 64               # halvings of pairwise_sum: 2^64 elements would not fit in memory
+
+
+@njit(**JIT)
+def pairwise_stack():
+    """The work space of ``pairwise_sum_in``: (start, length, stage) rows of its explicit stack
+    and the partial sums, allocated once by a loop that sums many stretches."""
+    return np.empty((3, STACK), np.int64), np.empty(STACK + 1)
+
+
 @njit(**JIT)
 def pairwise_sum(a, lo, n):
-    """a[lo:lo + n].sum() as NumPy sums a contiguous float64 array, bit for bit: halves (the
-    first a multiple of 8 long) down to blocks of at most BLOCK (_block_sum), each pair of halves
-    added. Walked with an explicit stack (a recursive function does not load from Numba's cache)."""
+    """a[lo:lo + n].sum() as NumPy sums a contiguous float64 array, bit for bit (``pairwise_sum_in``)."""
     if n <= BLOCK:
         return _block_sum(a, lo, n)
-    depth = 64                                   # halvings: 2^64 elements would not fit in memory
-    start, length, stage = np.empty(depth, np.int64), np.empty(depth, np.int64), np.empty(depth, np.int64)
-    values = np.empty(depth + 1)
+    nodes, values = pairwise_stack()
+    return pairwise_sum_in(a, lo, n, nodes, values)
+
+
+@njit(**JIT)
+def pairwise_sum_in(a, lo, n, nodes, values):
+    """a[lo:lo + n].sum() in NumPy's order: halves (the first a multiple of 8 long) down to
+    blocks of at most BLOCK (_block_sum), each pair of halves added. Walked with an explicit
+    stack in ``nodes`` and ``values`` (``pairwise_stack``; a recursive function does not load
+    from Numba's cache, and a stack allocated per call cost more than the sum of a period)."""
+    if n <= BLOCK:
+        return _block_sum(a, lo, n)
+    start, length, stage = nodes[0], nodes[1], nodes[2]
     start[0], length[0], stage[0] = lo, n, 0
     top, count = 1, 0
     while top > 0:
@@ -67,6 +85,11 @@ def pairwise_sum(a, lo, n):
             continue
         half = size // 2
         half -= half % 8
+        if stage[node] == 0 and size - half <= BLOCK:       # both halves are blocks: no pushes
+            values[count] = _block_sum(a, start[node], half) + _block_sum(a, start[node] + half, size - half)
+            count += 1
+            top -= 1
+            continue
         if stage[node] == 2:                     # both halves summed: add them
             values[count - 2] += values[count - 1]
             count -= 1
@@ -323,53 +346,115 @@ def fold(x, fs, period, bins):
 
 
 @njit(**JIT)
+def _all_equal(a, n):
+    """Whether a[:n] holds one value throughout (a constant bow speed)."""
+    same = True
+    for k in range(1, n):
+        same &= a[k] == a[0]
+    return same
+
+
+@njit(**JIT)
 def period_levels(x, speed, edges):
     """(RMS of ``x`` with its mean removed, mean |``speed``|) over each period [edges[k],
-    edges[k + 1]) (waveform.amplitude_trend: np.add.reduceat's sums, bit for bit)."""
+    edges[k + 1]) (waveform.amplitude_trend: np.add.reduceat's sums, bit for bit). A period's
+    squares and magnitudes are made in a buffer of one period, which stays in the cache; under a
+    constant ``speed`` the mean speed of a period depends on its length alone, and is summed
+    once per length."""
     centre = mean(x)
     n = edges.size - 1
     rms, v = np.empty(n), np.empty(n)
-    squares = np.empty(edges[n])
-    magnitudes = np.empty(edges[n])
-    for k in range(edges[n]):
-        deviation = x[k] - centre
-        squares[k] = deviation * deviation      # as NumPy's ** 2 (not a call of pow)
-        magnitudes[k] = abs(speed[k])
+    longest = 0
+    for k in range(n):
+        longest = max(longest, edges[k + 1] - edges[k])
+    squares = np.empty(longest)
+    magnitudes = np.empty(longest)
+    nodes, values = pairwise_stack()
+    constant = _all_equal(speed, edges[n])
+    by_length = np.full(longest + 1, -1.0)          # constant speed: the mean speed of a period of each length
     for k in range(n):
         lo, length = edges[k], edges[k + 1] - edges[k]
-        rms[k] = np.sqrt((squares[lo] + pairwise_sum(squares, lo + 1, length - 1)) / length)
-        v[k] = (magnitudes[lo] + pairwise_sum(magnitudes, lo + 1, length - 1)) / length
+        period, speeds = x[lo:lo + length], speed[lo:lo + length]        # slices: loops that vectorise
+        for i in range(length):
+            deviation = period[i] - centre
+            squares[i] = deviation * deviation      # as NumPy's ** 2 (not a call of pow)
+        rms[k] = np.sqrt((squares[0] + pairwise_sum_in(squares, 1, length - 1, nodes, values)) / length)
+        if constant and by_length[length] >= 0:
+            v[k] = by_length[length]
+            continue
+        for i in range(length):
+            magnitudes[i] = abs(speeds[i])
+        v[k] = (magnitudes[0] + pairwise_sum_in(magnitudes, 1, length - 1, nodes, values)) / length
+        by_length[length] = v[k]
     return rms, v
 
 
-@njit(cache=True, nogil=True, error_model="numpy", fastmath={"reassoc"})
-def _lagged_dot(y, lag, length):
-    """sum y[k] y[k + lag] over k < ``length``, in whatever order vectorises (as BLAS's)."""
-    a, b = y[:length], y[lag:lag + length]           # slices: plain indices, which vectorise
+FAST_SUMS = {"cache": True, "nogil": True, "error_model": "numpy", "fastmath": {"reassoc"}}
+LAGS = 4                 # lags whose dot products one pass over the record sums together (_four_lags)
+
+
+@njit(**FAST_SUMS)
+def _lagged_dot(y, lag, length, first=0):
+    """sum y[k] y[k + lag] over ``first`` <= k < ``length``, in whatever order vectorises (as BLAS's)."""
+    a, b = y[first:length], y[first + lag:lag + length]      # slices: plain indices, which vectorise
     dot = 0.0
-    for k in range(length):
+    for k in range(length - first):
         dot += a[k] * b[k]
     return dot
+
+
+@njit(**FAST_SUMS)
+def _four_lags(y, lag, length):
+    """(sum y[k] y[k + lag + j] over k < ``length``, j = 0, 1, 2, 3): LAGS dot products in one
+    pass, each y[k] loaded once for all four (twice as fast as four passes), in whatever order
+    vectorises."""
+    a = y[:length]
+    b0, b1, b2, b3 = y[lag:lag + length], y[lag + 1:lag + 1 + length], y[lag + 2:lag + 2 + length], \
+        y[lag + 3:lag + 3 + length]
+    d0, d1, d2, d3 = 0.0, 0.0, 0.0, 0.0
+    for k in range(length):
+        v = a[k]
+        d0 += v * b0[k]
+        d1 += v * b1[k]
+        d2 += v * b2[k]
+        d3 += v * b3[k]
+    return d0, d1, d2, d3
 
 
 @njit(**JIT)
 def autocorrelation(x, lags):
     """periods.periodicity's normalised autocorrelation of ``x`` (mean removed) at each of
-    ``lags`` (0 where the overlap has no energy)."""
+    ``lags`` (0 where the overlap has no energy). Runs of LAGS consecutive lags share one pass
+    over ``x`` for their dot products (``_four_lags``, over the shortest overlap of the four,
+    each then completed over its own)."""
     n = x.size
     centre = mean(x)
     y = x - centre
     energy = np.zeros(n + 1)
     for k in range(n):
         energy[k + 1] = energy[k] + y[k] * y[k]
+    dots = np.empty(lags.size)
+    m = 0
+    while m < lags.size:
+        lag = lags[m]
+        run = 1                                      # consecutive lags from m, up to LAGS
+        while run < LAGS and m + run < lags.size and lags[m + run] == lag + run:
+            run += 1
+        if run == LAGS and n - lag - LAGS + 1 > 0:
+            common = n - lag - LAGS + 1
+            four = _four_lags(y, lag, common)
+            for j in range(LAGS):
+                dots[m + j] = four[j] + _lagged_dot(y, lag + j, n - lag - j, common)
+            m += LAGS
+        else:
+            dots[m] = _lagged_dot(y, lag, n - lag)
+            m += 1
     r = np.zeros(lags.size)
     for m in range(lags.size):
-        lag = lags[m]
-        length = n - lag
-        dot = _lagged_dot(y, lag, length)
-        norm = np.sqrt(energy[length] * (energy[n] - energy[lag]))
+        length = n - lags[m]
+        norm = np.sqrt(energy[length] * (energy[n] - energy[lags[m]]))
         if norm > 0:
-            r[m] = dot / norm
+            r[m] = dots[m] / norm
     return r
 
 
