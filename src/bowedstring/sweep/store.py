@@ -56,7 +56,6 @@ WAVE_DIM = "wave_sample"
 MAP_DIMS = ("map_sample", "point")
 FINISHED = "finished"          # attribute: UTC date at which every cell was done and the finishing steps ran
 FLAGS = "done"
-UNCOMPRESSED = {"compressors": None}    # the data arrays' chunks: raw little-endian values (see _arrays)
 REPAIR_HINT = "run `bowedstring sweep-repair {path}`, then the same sweep command to recompute the lost cells"
 
 
@@ -151,10 +150,9 @@ def _differences(held: dict, asked: dict) -> str:
 
 
 def _arrays(dims: list, shape: tuple) -> dict:
-    """name -> create_array keywords of every data array of a store over ``dims`` x ``shape``.
-    The chunks are not compressed (UNCOMPRESSED): Zarr's compressor, a step of its own per
-    chunk, cost 10-20 % of the CPU time of storing a cell's waveform and maps, for a store 1.8
-    times smaller (benchmarks/RESULTS.md, "Session 9: outside the kernel")."""
+    """name -> create_array keywords of every data array of a store over ``dims`` x ``shape``
+    (chunks compressed by Zarr's default, zstd: a store 1.8 times smaller for 0.1-0.3 ms of CPU
+    per cell; benchmarks/RESULTS.md, "Session 9: outside the kernel")."""
     from ..analysis import REGIMES
 
     specs = {}
@@ -163,12 +161,12 @@ def _arrays(dims: list, shape: tuple) -> dict:
             attrs = attrs | {"flag_values": list(range(len(REGIMES))), "flag_meanings": " ".join(REGIMES),
                              "comment": "-1: not computed yet"}
         specs[name] = dict(shape=shape, chunks=shape, dtype=dtype, fill_value=fill, dimension_names=dims,
-                           attributes=attrs, **UNCOMPRESSED)
+                           attributes=attrs)
     name, dtype, attrs = WAVE
     specs[name] = dict(shape=shape + (WAVE_SAMPLES,), chunks=(1,) * len(shape) + (WAVE_SAMPLES,), dtype=dtype,
-                       fill_value=np.nan, dimension_names=dims + [WAVE_DIM], attributes=attrs, **UNCOMPRESSED)
+                       fill_value=np.nan, dimension_names=dims + [WAVE_DIM], attributes=attrs)
     specs[FLAGS] = dict(shape=shape, chunks=shape, dtype="bool", fill_value=False, dimension_names=dims,
-                        attributes={"long_name": "cell computed and stored"}, **UNCOMPRESSED)
+                        attributes={"long_name": "cell computed and stored"})
     return specs
 
 
@@ -210,8 +208,7 @@ def _create_maps(group: zarr.Group, sweep: Sweep, dims: list, shape: tuple) -> N
     for name, (dtype, fill, attrs) in MAPS.items():
         if name != "temperature_tail" or thermal:
             group.create_array(name, shape=shape + (MAP_SAMPLES, points), chunks=(1,) * len(shape) + (MAP_SAMPLES, points),
-                               dtype=dtype, fill_value=fill, dimension_names=dims + list(MAP_DIMS), attributes=attrs,
-                               **UNCOMPRESSED)
+                               dtype=dtype, fill_value=fill, dimension_names=dims + list(MAP_DIMS), attributes=attrs)
 
 
 @contextmanager
