@@ -20,7 +20,9 @@ from bowedstring.bow import Bow
 from bowedstring.cli import app
 from bowedstring.errors import ParameterError
 from bowedstring.friction import friction_curve, hyperbolic
+from bowedstring.motion import Table
 from bowedstring.run import build_plan
+from bowedstring.strings import Damping, String, Torsion
 
 
 # Smith & Woodhouse (2000) friction curve: mu(s) = 0.35 + 0.4 exp(-s / 0.01) + 0.45 exp(-s / 0.1)
@@ -116,6 +118,86 @@ def test_a_bow_too_close_to_the_bridge_is_refused_with_the_distances(beta, hairs
     assert e.value.name == "beta" and e.value.value == beta
     assert e.value.allowed.startswith(f"puts the bow's bridge-side edge {edge} mm from the bridge; it must be at "
                                       "least 2 mm")
+
+
+# cello D (f0 146.83 Hz, L 0.69 m): c = 2 L f0 = 202.6254 m/s, one step c / fs
+CELLO_C = 2 * 0.69 * 146.83
+
+
+def test_a_finger_side_too_short_for_the_loop_filter_is_refused_with_the_distances(tmp_path):
+    """Cello D's stiffness spreads its loop filter (the finger side) over many samples: at
+    20 kHz (one step c / fs = 10.13 mm) it needs more string than a point bow at beta 0.49 leaves,
+    0.51 x 690 = 351.9 mm. The refusal names beta, that distance, the finger and the reason; the
+    least distance it gives lies between the distance refused and the most any position leaves
+    (690 mm less the bridge side's two samples, one step), and a bow one step further from the
+    finger than it is accepted. The same through the command line: exit code 2, no traceback.
+    The stated distance is not a sharp threshold: the filter's spread moves by a sample or two
+    with the bow (its split of the loss with the bridge side), 10 mm at this rate."""
+    step = CELLO_C / 20_000.0
+    with pytest.raises(ParameterError) as e:
+        build_plan(string="cello-D", hairs=1, beta=0.49, sample_rate=20_000.0, duration=1e-2)
+    assert e.value.name == "beta" and e.value.value == 0.49
+    head = "puts the bow's finger-side edge 352 mm from the finger; it must be at least "
+    assert e.value.allowed.startswith(head)
+    minimum_mm, why = e.value.allowed[len(head):].split(" mm", 1)
+    assert why == (", the delay that this string's loop filter (its stiffness and damping) needs "
+                   "(move the bow or narrow it)")
+    assert 351.9 < float(minimum_mm) < 690.0 - step * 1e3
+    beta_ok = 1.0 - (float(minimum_mm) * 1e-3 + step) / 0.69
+    assert build_plan(string="cello-D", hairs=1, beta=beta_ok, sample_rate=20_000.0, duration=1e-2).finger[0].lag >= 1
+    result = CliRunner().invoke(app, ["simulate", "--string", "cello-D", "--hairs", "1", "--beta", "0.49",
+                                      "--sample-rate", "20000", "--duration", "0.01", "--out", str(tmp_path / "r.nc")])
+    assert result.exit_code == 2 and "beta" in result.stderr and "finger-side edge 352 mm" in result.stderr
+    assert "Traceback" not in result.output + result.stderr
+    # a moving bow is checked at its largest beta: violin G from 0.12 to 0.02 with six hairs over
+    # 6 mm (docs/validation.md) leaves 0.32 x 0.88 - 0.003 = 0.2786 m at beta 0.12
+    with pytest.raises(ParameterError) as e:
+        build_plan(string="violin-G", width=0.006, beta=Table((0.0, 1.0), (0.12, 0.02)), duration=1e-2)
+    assert e.value.name == "beta" and e.value.value == 0.12
+    assert e.value.allowed.startswith("puts the bow's finger-side edge 279 mm from the finger; it must be at least ")
+
+
+def test_a_sample_rate_too_low_for_any_bow_position_is_refused_by_name():
+    """At 8 kHz cello D's loop filter needs more string on the finger side than the string has
+    to give (the refusal is of the rate, not of beta): a point bow leaves at most 690 mm less
+    the bridge side's two samples, one step c / fs = 202.6254 / 8000 = 25.33 mm: 664.7 mm."""
+    with pytest.raises(ParameterError) as e:
+        build_plan(string="cello-D", hairs=1, beta=0.3, sample_rate=8000.0, duration=1e-2)
+    assert e.value.name == "sample_rate" and e.value.value == 8000.0
+    assert e.value.allowed.startswith("is too low for this string's loop filter (its stiffness and damping): it needs ")
+    needed = float(e.value.allowed.split("it needs ")[1].split(" mm")[0])
+    assert needed > 665 and e.value.allowed.endswith(
+        "mm of string between the bow and the finger, and no bow position leaves more than 665 mm (raise the sample rate)")
+
+
+def _fast_torsion_string():
+    """Cello D without stiffness and with torsional waves 20 times faster than transverse."""
+    return String(name="fast-torsion", f0=146.83, length=0.69, impedance=0.55, inharmonicity=0.0,
+                  damping=Damping(4e-4, 0.245, 0.0), torsion=Torsion(speed_ratio=20.0, impedance=1.8, q=30.0))
+
+
+def test_a_torsional_loop_too_short_for_its_kernels_is_refused_by_its_sample_rate():
+    """The torsional loop 2 L / c_t is fs / (f0 c_t / c) steps: 8000 / (146.83 x 20) = 2.724 at
+    8 kHz. Its bridge side takes at least two samples, so two are left to its finger side only
+    once the loop is four steps: a still bow needs fs >= 4 f0 c_t / c = 4 x 146.83 x 20 =
+    11746.4 Hz, wherever it is. A moving bow from beta 0.1 to 0.2 adds one step to each side
+    (its reads) and its travel, 0.1 of the loop, to the finger side's share: the side reaches two
+    steps at fs = 6 / 0.9 x f0 c_t / c = 19577.3 Hz (the bridge side's two samples and both reads,
+    2 + 2 + 1 + 1 = 6 steps, in the 0.9 of the loop that the travel leaves)."""
+    string = _fast_torsion_string()
+    with pytest.raises(ParameterError) as e:
+        build_plan(string=string, hairs=1, beta=0.3, sample_rate=8000.0, duration=1e-2)
+    assert e.value.name == "sample_rate" and e.value.value == 8000.0
+    assert e.value.allowed == ("gives the torsional waves (c_t = 20 c) a round trip 2 L / c_t of 2.72 steps, 0.724 of "
+                               "them between the bow and the finger, which needs at least 2: the sample rate must be "
+                               "at least 11746.4 Hz")
+    for beta in (0.05, 0.45):
+        assert len(build_plan(string=string, hairs=1, beta=beta, sample_rate=11747.0, duration=1e-2).finger) == 2
+    sweep = Table((0.0, 0.01), (0.1, 0.2))
+    with pytest.raises(ParameterError) as e:
+        build_plan(string=string, hairs=1, beta=sweep, sample_rate=19500.0, duration=1e-2)
+    assert e.value.name == "sample_rate" and e.value.allowed.endswith("must be at least 19577.3 Hz")
+    assert build_plan(string=string, hairs=1, beta=sweep, sample_rate=19600.0, duration=1e-2).travel is not None
 
 
 def test_the_shortest_run_is_sixteen_steps():

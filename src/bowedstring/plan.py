@@ -66,13 +66,12 @@ class Travel:
     force_delay + E_force / 2."""
 
     beta_lo: float                 # the gesture's smallest beta
-    beta_hi: float                 # and largest
     samples_per_beta: float        # 2 L / (c dt): transverse round-trip samples per unit beta
     force_delay: float             # transverse bridge-side one-way delay at beta_lo [samples]
     bridge_lead: float             # the bridge kernel's delay: from the bridge read to the point [samples]
     finger_lead: float             # the finger kernel's: from the finger read to the last point [samples]
     inv_ratio: np.ndarray          # (F,) c / c_family: 1 transverse, 1 / speed_ratio torsional
-    span: np.ndarray               # (F,) E at beta_hi per family [samples]
+    span: np.ndarray               # (F,) E at the gesture's largest beta per family [samples]
 
     def extra(self, beta: np.ndarray) -> np.ndarray:
         """E [samples] with the bow at ``beta`` (clipped to 0..span[0] against rounding)."""
@@ -331,9 +330,45 @@ def _torsional_kernel(loss: float, tau: float, others: tuple = ()) -> reflection
                                   tau, min_lag=1, sign=-1.0, others=others)
 
 
-def _too_close(beta: float, edge: str, distance: float, minimum: float, why: str = ""):
+def _edge_minimum(distance: float, delay: float, need: float, step: float) -> float:
+    """The least distance [m] from a bow's edge to an end whose section, now ``distance`` [m] with
+    a round trip of ``delay`` samples, gives its kernel the ``need`` samples it needs: each metre
+    more adds 2 / ``step`` samples (step = c dt [m])."""
+    return distance + (need - delay) * step / 2
+
+
+def _too_close(beta: float, edge: str, distance: float, minimum: float, why: str = "") -> ParameterError:
     return ParameterError("beta", beta, f"puts the bow's {edge}-side edge {distance * 1e3:.3g} mm from the {edge}; "
                           f"it must be at least {minimum * 1e3:.3g} mm{why} (move the bow or narrow it)")
+
+
+def _finger_too_short(beta: float, distance: float, minimum: float, room: float, sample_rate: float) -> ParameterError:
+    """The refusal of a finger side shorter than the ``minimum`` [m] that the transverse loop
+    filter needs, or, when that is more than any bow position leaves (``room`` [m]: the string
+    less the bow's width and a still bow's shortest bridge side; a moving bow leaves less, and
+    its travel can be cut), of the sample rate: at a low rate a stiff string's loop filter spreads
+    over more samples than the string holds."""
+    if minimum <= room:
+        return _too_close(beta, "finger", distance, minimum,
+                          ", the delay that this string's loop filter (its stiffness and damping) needs")
+    return ParameterError("sample_rate", sample_rate, f"is too low for this string's loop filter (its stiffness and "
+                          f"damping): it needs {minimum * 1e3:.3g} mm of string between the bow and the finger, and no "
+                          f"bow position leaves more than {room * 1e3:.3g} mm (raise the sample rate)")
+
+
+def _torsion_too_short(sample_rate: float, loop: float, centre: float, travel: float, reads: tuple, side: float,
+                       ratio: float) -> ParameterError:
+    """The refusal of a sample rate at which the torsional finger side, ``side`` = loop -
+    max(centre - reads[0], m) - reads[0] - travel - reads[1] samples (``centre``: the round trip
+    to the bow's centre, ``travel``: a moving bow's extra, m = reflection.minimum_delay(1)), is
+    shorter than m. Every delay but the reads and m scales with the rate, so the side reaches m
+    at ``sample_rate`` x max((m + reads[1]) / (loop - centre - travel), (2 m + reads[0] +
+    reads[1]) / (loop - travel)); for a still bow 4 f0 c_t / c: a torsional loop of four steps."""
+    m = reflection.minimum_delay(1)
+    least = sample_rate * max((m + reads[1]) / (loop - centre - travel), (2 * m + sum(reads)) / (loop - travel))
+    return ParameterError("sample_rate", sample_rate, f"gives the torsional waves (c_t = {ratio:g} c) a round trip "
+                          f"2 L / c_t of {loop:.3g} steps, {side:.3g} of them between the bow and the finger, which "
+                          f"needs at least {m}: the sample rate must be at least {least:.6g} Hz")
 
 
 def _check_travel_rate(motion: Gesture, loop: float, sample_rate: float) -> None:
@@ -394,49 +429,47 @@ def make_plan(string: String, bow: Bow, motion: Gesture, friction: FrictionModel
     near, far = replace(bow, beta=beta_lo).positions(length), replace(bow, beta=beta_hi).positions(length)
     moving = beta_hi > beta_lo
     reads_b, reads_f = (READ_STEP, READ_STEP) if moving else (0.0, 0.0)     # fixed steps of the reads
-    if near[0] <= 0:
-        raise _too_close(beta_lo, "bridge", near[0], step)
-    if far[-1] >= length:
-        raise _too_close(beta_hi, "finger", length - far[-1], step)
+    shortest = reflection.minimum_delay(1)                      # samples: the bridge side, a torsional end
     tau_lo = 2 * near[0] / step                                 # transverse bridge round trip [samples]
     tau_hi = 2 * far[0] / step                                  # (the same at the largest beta)
     tau_b = tau_lo - reads_b                                    # the bridge kernel's share of it
+    if tau_b < shortest:                                        # (also a bow reaching over the bridge)
+        raise _too_close(beta_lo, "bridge", near[0], _edge_minimum(near[0], tau_b, shortest, step))
     crossings = 2 * (bow.hairs - 1)                             # gaps crossed per round trip
     gap = _gap_kernel(string, dt, steps_per_gap)
     tau_f = 2 * length / step - tau_hi - reads_f - crossings * _centroid(gap)
-    if tau_b < reflection.minimum_delay(1):
-        raise _too_close(beta_lo, "bridge", near[0], (reflection.minimum_delay(1) + reads_b) * step / 2)
     loop = 2 * length / step                                    # transverse loop delay [samples]
-    try:
-        bridge = [_bridge_kernel(string, dt, tau_b, tau_b / loop)]
-    except reflection.DelayTooShort as e:
-        raise _too_close(beta_lo, "bridge", near[0], (e.minimum + reads_b) * step / 2,
-                         ", the delay that this string's loss filter needs") from None
+    # The bridge kernel needs no refusal of its own: with tau_b >= shortest its zero-phase loss
+    # pulse is trimmed to fit the delay (reflection.loop_kernel), and the finger side supplies the
+    # loss that the trimmed pulse lacks. The finger side is longer than the bridge side (beta < 0.5),
+    # so the bow never reaches over the finger; its filter is refused where it needs more.
+    bridge = [_bridge_kernel(string, dt, tau_b, tau_b / loop)]
     try:
         finger = [_finger_kernel(string, dt, tau_f, bridge[0], tau_b, gap, crossings, TRAVEL_READS if moving else 0)]
     except reflection.DelayTooShort as e:
-        raise _too_close(beta_hi, "finger", length - far[-1], (e.minimum + reads_f) * step / 2,
-                         ", the delay that this string's loop filter (its stiffness and damping) needs") from None
+        room = length - (far[-1] - far[0]) - shortest * step / 2    # a still bow's most: less the bow, the bridge side
+        raise _finger_too_short(beta_hi, length - far[-1], _edge_minimum(length - far[-1], tau_f, e.minimum, step),
+                                room, sample_rate) from None
     inv_ratio = [1.0]
     impedances, gaps = [string.impedance], [gap]
     if string.torsion is not None:                              # one torsional node at the bow's centre
         ratio = string.torsion.speed_ratio
-        tau_bt = max(2 * near.mean() / step / ratio - reads_b, reflection.minimum_delay(1))     # to the node
+        centre_t = 2 * near.mean() / step / ratio               # torsional round trip to the node [samples]
+        tau_bt = max(centre_t - reads_b, shortest)
         loop_t = loop / ratio                                   # whole torsional loop = 2L / c_t
         loss_t = math.pi / string.torsion.q                     # Np per torsional round trip
-        tau_ft = loop_t - tau_bt - reads_b - (tau_hi - tau_lo) / ratio - reads_f
+        travel_t = (tau_hi - tau_lo) / ratio                    # a moving bow's extra torsional round trip
+        tau_ft = loop_t - tau_bt - reads_b - travel_t - reads_f
+        if tau_ft < shortest:
+            raise _torsion_too_short(sample_rate, loop_t, centre_t, travel_t, (reads_b, reads_f), tau_ft, ratio)
         bridge.append(_torsional_kernel(loss_t * tau_bt / loop_t, tau_bt))
-        try:
-            finger.append(_torsional_kernel(loss_t * (1 - tau_bt / loop_t), tau_ft))
-        except reflection.DelayTooShort as e:                   # a bow closer to the finger than about L / ratio
-            shortfall = (e.minimum - tau_ft) * step * ratio / 2     # torsional finger side missing [m]
-            raise _too_close(beta_hi, "finger", length - far[-1], length - far[-1] + shortfall) from None
+        finger.append(_torsional_kernel(loss_t * (1 - tau_bt / loop_t), tau_ft))
         impedances.append(string.torsion.impedance)             # no torsional gaps: solved within the step
         inv_ratio.append(1.0 / ratio)
     travel = None
     if moving:
         inv = np.array(inv_ratio)
-        travel = Travel(beta_lo=beta_lo, beta_hi=beta_hi, samples_per_beta=loop, force_delay=tau_lo / 2,
+        travel = Travel(beta_lo=beta_lo, samples_per_beta=loop, force_delay=tau_lo / 2,
                         bridge_lead=tau_b, finger_lead=tau_f, inv_ratio=inv, span=(tau_hi - tau_lo) * inv)
     steps = np.arange(int(round(duration * sample_rate)))
     controls = motion.sample(steps * dt)

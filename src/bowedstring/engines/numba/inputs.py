@@ -35,7 +35,7 @@ class KernelInputs(NamedTuple):
                                    # or (3, 0): a still bow
     travel: np.ndarray             # (2,) READ_STEP, bridge-force delay at beta_lo [samples] (plan.Travel)
     inv_ratio: np.ndarray          # (F,) c / c_family (plan.Travel)
-    span: np.ndarray               # (F,) the extra bridge-side round trip at beta_hi [samples] (plan.Travel)
+    span: np.ndarray               # (F,) the extra bridge-side round trip at the largest beta [samples] (plan.Travel)
     tilt_bow: np.ndarray           # (n_steps,) tilt weight slope of the block, or empty: fixed weights
     tilt_share: np.ndarray         # (N,) lin_i / N, lin_i = 2 i / (N - 1) - 1 (0 for a point bow)
 
