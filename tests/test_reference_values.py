@@ -157,6 +157,24 @@ def test_a_finger_side_too_short_for_the_loop_filter_is_refused_with_the_distanc
     assert e.value.allowed.startswith("puts the bow's finger-side edge 279 mm from the finger; it must be at least ")
 
 
+@pytest.mark.parametrize("bridge_mm", [2.2, 3.2, 69.0])
+def test_a_lossy_strings_loop_keeps_its_loss_with_the_bow_at_the_bridge(bridge_mm):
+    """The bridge side has no refusal of its own: at its least delay (two samples, 2 mm at
+    cello D's default rate) its loss pulse, which a lossy string would spread wider, is trimmed to
+    fit, and the finger side makes up what the trimmed pulse lacks. A flexible string with
+    1/Q = eta_F = 0.05 at every partial loses pi n / Q = 0.05 pi n Np per round trip at partial
+    n (e^(-w_n / 2Q) over one period 1 / f0); the loop's kernels together give that within 1 %
+    up to partial 50 (7.3 kHz) with the bow's edge 2.2 or 3.2 mm from the bridge, as at beta 0.1
+    (69 mm)."""
+    string = String(name="lossy", f0=146.83, length=0.69, impedance=0.55, inharmonicity=0.0,
+                    damping=Damping(0.05, 0.0, 0.0))
+    plan = build_plan(string=string, hairs=1, beta=bridge_mm * 1e-3 / 0.69, duration=1e-3)
+    n = np.array([1, 2, 5, 10, 20, 50])
+    omega_dt = 2 * np.pi * 146.83 * n / plan.sample_rate
+    loss = plan.bridge[0].loss(omega_dt) + plan.finger[0].loss(omega_dt)
+    np.testing.assert_allclose(loss, 0.05 * np.pi * n, rtol=0.01)
+
+
 def test_a_sample_rate_too_low_for_any_bow_position_is_refused_by_name():
     """At 8 kHz cello D's loop filter needs more string on the finger side than the string has
     to give (the refusal is of the rate, not of beta): a point bow leaves at most 690 mm less
