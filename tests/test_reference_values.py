@@ -20,9 +20,10 @@ from bowedstring.bow import Bow
 from bowedstring.cli import app
 from bowedstring.errors import ParameterError
 from bowedstring.friction import friction_curve, hyperbolic
-from bowedstring.motion import Table
-from bowedstring.run import build_plan
-from bowedstring.strings import Damping, String, Torsion
+from bowedstring.motion import Constant, Gesture, Table
+from bowedstring.plan import make_plan
+from bowedstring.run import build_plan, simulate
+from bowedstring.strings import Damping, String, Torsion, preset
 
 
 # Smith & Woodhouse (2000) friction curve: mu(s) = 0.35 + 0.4 exp(-s / 0.01) + 0.45 exp(-s / 0.1)
@@ -216,6 +217,34 @@ def test_a_torsional_loop_too_short_for_its_kernels_is_refused_by_its_sample_rat
         build_plan(string=string, hairs=1, beta=sweep, sample_rate=19500.0, duration=1e-2)
     assert e.value.name == "sample_rate" and e.value.allowed.endswith("must be at least 19577.3 Hz")
     assert build_plan(string=string, hairs=1, beta=sweep, sample_rate=19600.0, duration=1e-2).travel is not None
+
+
+def test_make_plan_names_its_own_refusals():
+    """make_plan checks what the library hands it, not only what simulate's arguments let
+    through: a six-hair bow's sample rate that is not a number (the rate is then k c / spacing),
+    a duration of 0 (the range (0, 3600] s, not the step count), and a point bow given a tilt
+    slope that moves; a point bow's slope held at 0 is no tilt and runs."""
+    string, bow_motion = preset("cello-D"), Gesture(speed=Constant(0.05), force=Constant(0.5))
+    friction = friction_curve()
+    with pytest.raises(ParameterError) as e:
+        make_plan(string, Bow(beta=0.1, hairs=6), bow_motion, friction, sample_rate=float("nan"))
+    assert e.value.name == "sample_rate" and e.value.allowed == "must be a finite number"
+    with pytest.raises(ParameterError) as e:
+        make_plan(string, Bow(beta=0.1, hairs=6), bow_motion, friction, duration=0.0)
+    assert e.value.name == "duration" and e.value.allowed == "must lie in (0, 3600] s"
+    with pytest.raises(ParameterError) as e:
+        build_plan(hairs=1, tilt=Table((0.0, 0.01), (0.0, 0.5)), duration=0.01)
+    assert e.value.name == "tilt" and e.value.allowed == "a point bow (hairs 1) has no tilt; its slope must stay 0"
+    still = Gesture(speed=Constant(0.05), force=Constant(0.5), tilt=Constant(0.0))
+    assert make_plan(string, Bow(beta=0.1, hairs=1), still, friction, duration=0.01).bow.hairs == 1
+
+
+def test_a_runs_per_point_outputs_are_stored_as_documented():
+    """docs/model.md, "Outputs": the per-point velocity and friction force as float32, the
+    stick/slip state as int8 (half the memory and file size of float64 for the two series)."""
+    dataset = simulate(hairs=6, duration=0.005).dataset
+    assert (dataset["velocity"].dtype, dataset["friction_force"].dtype, dataset["state"].dtype) == (
+        np.float32, np.float32, np.int8)
 
 
 def test_the_shortest_run_is_sixteen_steps():

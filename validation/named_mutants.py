@@ -38,7 +38,7 @@ MUTANTS = {
         [f"{REF}::test_hyperbolic_values"],
         "the hyperbolic law's amplitude mu_s instead of mu_s - mu_d"),
     "bridge-tap-delay": (
-        "plan.py", "force=reflection.delay_kernel(tau_b / 2, min_lag=0)", "force=reflection.delay_kernel(tau_b, min_lag=0)",
+        "plan.py", "force=reflection.delay_kernel(tau_lo / 2, min_lag=0)", "force=reflection.delay_kernel(tau_lo, min_lag=0)",
         ["tests/test_numerics.py::test_flyback_reaches_the_bridge_x_over_c_after_the_slip"],
         "the bridge-force tap delayed by the whole bow-bridge-bow time instead of half"),
     "resume-ignores-friction-options": (
