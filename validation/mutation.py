@@ -17,6 +17,7 @@ Usage (from the project root)::
     python3 validation/mutation.py store --confirm      # timed-out mutants' tests again, each on its own
     python3 validation/mutation.py plan --rerun --only NAME ...     # only these; the rest count as survivors
     python3 validation/mutation.py --report             # the table of the runs done so far
+    python3 validation/mutation.py plan --carry .mutation/plan-session8   # an earlier run's mutants in today's code
 
 String mutants (a literal's case changed or wrapped in "XX") are left out by default: in these
 modules the literals are error messages, ``describe()`` keys and registry names (see
@@ -26,6 +27,8 @@ docs/testing.md for the count of a run with them, ``--strings``).
 from __future__ import annotations
 
 import argparse
+import ast
+import difflib
 import json
 import os
 import random
@@ -102,6 +105,7 @@ COPIED = ("src", "tests", "examples", "benchmarks")    # examples/: string files
 DETECTED = ("killed", "timeout")        # a mutant whose tests fail or never end is caught
 CAUGHT_BEFORE = "caught_before_rerun.json"
 OWN = "verdicts_on_their_own.json"     # mutant -> its verdict with its tests in a process of its own
+CARRIED = "carried.json"               # an earlier run's mutants, found in today's code (_carry)
 NOTHING = "no.such.mutant"     # a name that matches no mutant: mutmut generates them and the stats, then stops
 STRING_TYPES = ["string.lower", "string.upper", "string.wrap", "string.method.swap"]
 # A mutant's tests are stopped, and the mutant counted caught ("timeout"), after
@@ -229,6 +233,58 @@ def _rerun(group: str, strings: bool, max_children: int, only=()) -> None:
     _on_their_own(where, [n for n in names if not only or n in only])     # the others: "not rerun"
 
 
+def _mutant_changes(where: Path) -> dict[str, tuple]:
+    """mutant name -> (its function, the lines it changes, the lines it writes), read from the
+    scratch copy's mutated sources: mutmut 3 writes each mutant as a function of its own beside
+    the original (``x_NAME__mutmut_orig``), so the change is the difference of the two."""
+    changes = {}
+    for path in (where / "mutants" / PKG).rglob("*.py"):
+        text = path.read_text()
+        lines = text.splitlines()
+        module = ".".join(path.relative_to(where / "mutants" / "src").with_suffix("").parts)
+        defs = {node.name: "\n".join(lines[node.lineno - 1: node.end_lineno]) for node in ast.walk(ast.parse(text))
+                if isinstance(node, ast.FunctionDef) and "__mutmut_" in node.name}
+        for name, source in defs.items():
+            base, _, number = name.rpartition("__mutmut_")
+            original = defs.get(f"{base}__mutmut_orig")
+            if number == "orig" or original is None:
+                continue
+            diff = list(difflib.unified_diff(original.splitlines(), source.replace(name, f"{base}__mutmut_orig").splitlines(),
+                                             n=0, lineterm=""))[2:]
+            changes[f"{module}.{name}"] = (base, tuple(line[1:].strip() for line in diff if line.startswith("-")),
+                                           tuple(line[1:].strip() for line in diff if line.startswith("+")))
+    return changes
+
+
+def _carry(where: Path, earlier: Path, also=()) -> None:
+    """The mutants of an earlier scratch copy's run (``earlier``: its caught and its survivors),
+    found in this copy's code by the change they make, and the mutants ``also`` (the
+    counterparts of rewritten lines, named by hand), each run on its own against this copy's
+    tests (as _on_their_own, verdicts in CARRIED: they do not join this copy's counts). A mutant
+    whose lines are gone from the code or rewritten is listed as such."""
+    old, new = _mutant_changes(earlier), _mutant_changes(where)
+    by_change = {change: name for name, change in new.items()}
+    statuses = {n: s for n, s in _statuses(earlier).items() if s != "not checked"}
+    carried = {}
+    for name, status in sorted(statuses.items()):
+        here = by_change.get(old[name])
+        carried[name] = {"before": status, "now": here}
+    carried |= {f"(today's) {name}": {"before": "named by hand", "now": name} for name in also}   # names repeat
+    found = [entry["now"] for entry in carried.values() if entry["now"]]
+    saved = where / OWN
+    kept = saved.read_text() if saved.exists() else None
+    saved.unlink(missing_ok=True)
+    _on_their_own(where, found)
+    verdicts = json.loads(saved.read_text()) if saved.exists() else {}
+    saved.unlink(missing_ok=True)
+    if kept is not None:
+        saved.write_text(kept)
+    for name, entry in carried.items():
+        entry["verdict"] = verdicts.get(entry["now"], "its lines gone from the code or rewritten")
+        print(f"{name}: {entry['before']} -> {entry['now'] or '-'}: {entry['verdict']}")
+    (where / CARRIED).write_text(json.dumps(carried, indent=1))
+
+
 def _counts(where: Path) -> dict:
     """Mutants per module and status, from ``mutmut results --all true``."""
     counts, survivors = {}, []
@@ -296,9 +352,12 @@ def main() -> None:
                         help="run a random sample of N mutants per module (fixed seed) instead of all")
     parser.add_argument("--keep", action="store_true", help="keep the group's scratch copy as it is (resume a run)")
     parser.add_argument("--only", nargs="+", default=(), metavar="NAME",
-                        help="with --rerun: run only these of the mutants to rerun (the others count as not rerun)")
+                        help="with --rerun: run only these of the mutants to rerun (the others count as not rerun); "
+                             "with --carry: run these too")
     parser.add_argument("--confirm", action="store_true",
                         help="only run the tests of the group's timed-out mutants again, each in a process of its own")
+    parser.add_argument("--carry", type=Path, metavar="DIR",
+                        help="run the mutants of an earlier scratch copy's run (DIR) that today's code still holds")
     parser.add_argument("--rerun", action="store_true",
                         help="run the mutants checked so far again against today's tests (before/after a test change)")
     args = parser.parse_args()
@@ -308,6 +367,9 @@ def main() -> None:
     if not args.report:
         for group in args.groups or GROUPS:
             where = SCRATCH / (group + ("-strings" if args.strings else ""))
+            if args.carry:
+                _carry(where, args.carry, args.only)
+                continue
             if args.confirm:
                 _confirm_timeouts(where)
                 (where / "summary.json").write_text(json.dumps(_counts(where), indent=1))
