@@ -171,13 +171,18 @@ def _held_at(law, y, y_t, total, state, contacts, warm):
 def _slip_end(law, y, y_t, i, direction, contacts):
     """The S at which point i's slipping root on ``direction`` vanishes (H_i for 1, the root
     existing for S < H_i; L_i for -1, existing for S > L_i): q = -direction (u_i + y_t S) at its
-    least value with a root, q*, found by bisection on whether the law's ``branch`` holds (none at
-    q = 0; one at q = 2 y cap, beyond the sticking limit)."""
+    least value with a root, q*: y cap when the root just above q = y cap slides at s ~ 0 (no
+    tangency of the load line with the curve: the root vanishes at s = 0), else found by
+    bisection on whether the law's ``branch`` holds (none at q = 0; one at q = y cap)."""
     load = contacts[C_LOAD, i]
-    lo, hi = 0.0, 2.0 * y * contacts[C_CAP, i] + 1e-300
+    top = y * contacts[C_CAP, i]
+    _, _, sp, ok = branch(law, -direction * top * (1.0 + 1e-9), y, load, direction, 0.0)
+    if ok and sp <= 1e-6 * top:
+        return direction * (-direction * contacts[C_U, i] - top) / y_t
+    lo, hi = 0.0, top * (1.0 + 1e-9) + 1e-300
     for _ in range(1100):
         mid = 0.5 * (lo + hi)
-        if not (lo < mid < hi) or hi - lo <= 1e-16 * hi:
+        if not (lo < mid < hi) or hi - lo <= 1e-15 * hi:
             break
         _, _, _, ok = branch(law, -direction * mid, y, load, direction, 0.0)
         if ok:
@@ -239,7 +244,7 @@ def _zero_between(law, y, y_t, state, contacts, a, c, slope):
 
 
 @njit(cache=True, error_model='numpy', _nrt=False)
-def _exact_solution(law, y, y_t, state, contacts, guess):
+def _exact_solution(law, y, y_t, state, contacts, guess, monotone):
     """The hysteresis rule on the current branches (docs/model.md, "Torsion between contacts"),
     computed from the range where every slipping root exists, for the steps where the Newton
     path of _branch_solution does not certify its outcome: (S, True, -1) at the upward root of g
@@ -248,7 +253,8 @@ def _exact_solution(law, y, y_t, state, contacts, guess):
     slipping point's end (_slip_end), and the bound on a root, S a + sum_stick u_i / y within
     +-sum_slip cap_i (a = 1 + n_stick y_t / y). g is concave on it when every slipping point slips
     with direction 1, convex with -1 (the curve is convex), so the root is bracketed by an end or
-    the extremum; with both directions g is scanned at SCAN points."""
+    the extremum; with both directions g is scanned at SCAN points, unless ``monotone`` (g' > 0
+    shown on the whole range: one root at most, between the ends if g changes sign there)."""
     n_pts = state.size
     sticking, u_stick, caps, u_size = 0, 0.0, 0.0, 0.0
     low_end, high_end, low_point, high_point = -np.inf, np.inf, -1, -1
@@ -284,9 +290,11 @@ def _exact_solution(law, y, y_t, state, contacts, guess):
     if lo_in < hi_in:
         g_lo, dg_lo, _, _, _ = _held_at(law, y, y_t, lo_in, state, contacts, False)
         g_hi, dg_hi, _, _, _ = _held_at(law, y, y_t, hi_in, state, contacts, False)
-        if not (plus and minus):
+        if monotone or not (plus and minus):
             if g_lo <= 0.0 <= g_hi:
                 root, found = _zero_between(law, y, y_t, state, contacts, lo_in, hi_in, False), True
+            elif monotone:
+                pass
             elif plus:                                  # concave: the maximum between
                 if g_lo > 0.0:
                     root, found = lo_in, True
@@ -343,41 +351,59 @@ def _branch_solution(law, y, y_t, state, contacts, total, guess):
     first order (_newton_lands). Anything else: _exact_solution. Returns (S, found, point)."""
     n_pts = state.size
     direction, mixed = 0, False
-    sticking, u_stick = 0, 0.0
+    sticking, u_stick, caps = 0, 0.0, 0.0
     for i in range(n_pts):
         if state[i] == 0:
             sticking += 1
             u_stick += contacts[C_U, i]
-        elif direction == 0:
+            continue
+        caps += contacts[C_CAP, i]
+        if direction == 0:
             direction = state[i]
         elif state[i] != direction:
             mixed = True
     if direction == 0:                              # all stick: linear
         return -u_stick / (y + n_pts * y_t), True, -1
-    if not mixed:
-        lo, hi = -np.inf, np.inf
-        last, dg_last = np.nan, np.nan
-        certified = False                           # total is a Newton step from a point with direction g < 0 < g'
-        for _ in range(MAX_CONTACT_ITERATIONS):
-            g, dg, size, vanished, point = _held_at(law, y, y_t, total, state, contacts, True)
-            if vanished > 0:
-                if certified and vanished == 1:
-                    return total, False, point
+    a = 1.0 + sticking * y_t / y
+    if mixed:                                       # unique root if g' > 0 everywhere: df_i/du is largest at s = 0
+        slope = a
+        for i in range(n_pts):
+            if state[i] != 0:
+                q = y * contacts[C_CAP, i] * (1.0 + 1e-9) + 1e-300
+                _, d, sp, ok = branch(law, -state[i] * q, y, contacts[C_LOAD, i], state[i], 0.0)
+                if not (ok and sp <= 1e-6 * q):     # a tangency: df/du unbounded
+                    slope = -1.0
+                    break
+                slope -= y_t * d
+        if slope <= 0.0:
+            return _exact_solution(law, y, y_t, state, contacts, guess, False)
+        direction = 1                               # g increasing: the near side is g < 0
+    bound = direction * (-u_stick / y - direction * caps) / a      # x = direction S: g direction <= 0 below it
+    near, far, far_point = -np.inf, np.inf, -1      # in x: the sides of the upward root seen
+    last, dg_last = np.nan, np.nan
+    certified = False                               # total is a Newton step from a near point
+    tried_bound = False
+    for _ in range(MAX_CONTACT_ITERATIONS):
+        g, dg, size, vanished, point = _held_at(law, y, y_t, total, state, contacts, True)
+        x = direction * total
+        new = np.nan
+        if vanished > 0:
+            if mixed:
                 break
-            if abs(g) <= 1e-14 * size:
-                if dg > 0.0:
-                    return total, True, -1
+            if vanished == 1 and (certified or x == bound):
+                return total, False, point          # the tangent (or the bound) shows no root before that end
+            if x < far:
+                far, far_point = x, (point if vanished == 1 else -1)
+        elif abs(g) <= 1e-14 * size and dg > 0.0:
+            return total, True, -1
+        elif direction * g < 0.0 and dg > 0.0:
+            near = max(near, x)
+            new = total - g / dg
+            if direction * new >= far:
+                if far_point >= 0:
+                    return total, False, far_point
                 break
-            if g < 0.0:
-                lo = total
-            else:
-                hi = total
-            new = total - g / dg if dg > 0.0 else total - g
-            certified = dg > 0.0 and direction * g < 0.0
-            if not lo < new < hi:
-                new = 0.5 * (lo + hi) if lo > -np.inf and hi < np.inf else total - g
-                certified = False
-            elif dg > 0.0 and _newton_lands(total, dg, last, dg_last, new - total, size):
+            if _newton_lands(total, dg, last, dg_last, new - total, size):
                 for i in range(n_pts):              # the forces at the landing point, to first order
                     if state[i] != 0:
                         ui = contacts[C_U, i] + y_t * new
@@ -385,8 +411,22 @@ def _branch_solution(law, y, y_t, state, contacts, total, guess):
                         contacts[C_FORCE, i] += contacts[C_SLOPE, i] * y_t * (new - total)
                 return new, True, -1
             last, dg_last = total, dg
-            total = new
-    return _exact_solution(law, y, y_t, state, contacts, guess)
+        elif x < far:
+            far, far_point = x, -1
+        certified = not np.isnan(new)
+        if not certified:                           # from the far side: bisect, or start at the bound
+            if near > -np.inf and far < np.inf:
+                if far - near <= 4e-16 * max(abs(near), abs(far)):
+                    break
+                new = direction * 0.5 * (near + far)
+            elif not tried_bound:
+                new = direction * bound
+                tried_bound = True
+            else:
+                break
+            last = np.nan
+        total = new
+    return _exact_solution(law, y, y_t, state, contacts, guess, mixed)
 
 
 @njit(cache=True, error_model='numpy', _nrt=False, inline='always')
