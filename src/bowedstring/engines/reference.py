@@ -253,18 +253,25 @@ def _upward_root(b: _Branches, guess: float):
     return min(roots, key=lambda r: abs(r - guess)) if roots else None
 
 
-def _vanishing_point(b: _Branches) -> int:
-    """Rule 2 (no solution on these branches): the slipping point whose root vanishes at the end
-    of the existence range that the solution lies beyond: H if g < 0 there (or the range lies
-    below the bound on a root, or is empty), else L."""
+def _vanishing_point(b: _Branches, guess: float) -> int:
+    """Rule 2 (no solution on these branches): the slipping point whose root vanishes at an end of
+    the existence range beyond which the solution lies: H if g < 0 there (or, the range being
+    empty, H is below the bound on a root or below L), L if g > 0 there (or L is above the bound
+    or above H); if both, the end nearer ``guess`` (so that the rule is the same for a bow moving
+    either way)."""
     lo, hi = max(b.lo, b.low_end), min(b.hi, b.high_end)
-    if b.high_point >= 0 and (not lo < hi and b.high_end < max(b.low_end, b.lo)):
-        return b.high_point
-    if not lo < hi or b.high_point < 0:
-        return b.low_point
-    if b.high_point >= 0 and b.high_end < b.hi and b.g(b.inside(b.high_end, lo))[0] < 0.0:
-        return b.high_point
-    return b.low_point
+    empty = not lo < hi
+    if empty:
+        high = b.high_point >= 0 and b.high_end <= max(b.low_end, b.lo)
+        low = b.low_point >= 0 and b.low_end >= min(b.high_end, b.hi)
+    else:
+        high = b.high_point >= 0 and b.high_end < b.hi and b.g(b.inside(b.high_end, lo))[0] < 0.0
+        low = b.low_point >= 0 and b.low_end > b.lo and b.g(b.inside(b.low_end, hi))[0] > 0.0
+    if high and low:
+        return b.high_point if abs(b.high_end - guess) <= abs(b.low_end - guess) else b.low_point
+    if high or low:
+        return b.high_point if high else b.low_point
+    raise RuntimeError("no upward root and no end beyond which it lies (rounding at an end)")
 
 
 def coupled_forces(curve: RateCurve | None, u: np.ndarray, loads: np.ndarray, caps: np.ndarray, y: float,
@@ -284,7 +291,7 @@ def coupled_forces(curve: RateCurve | None, u: np.ndarray, loads: np.ndarray, ca
         b = _Branches(curve, u, loads, caps, y, y_t, states)
         root = _upward_root(b, total)
         if root is None:
-            states[_vanishing_point(b)] = 0
+            states[_vanishing_point(b, total)] = 0
             continue
         found = root
         arriving = u + y_t * root

@@ -249,7 +249,7 @@ def _exact_solution(law, y, y_t, state, contacts, guess, monotone):
     computed from the range where every slipping root exists, for the steps where the Newton
     path of _branch_solution does not certify its outcome: (S, True, -1) at the upward root of g
     (the one nearest ``guess`` if several), else (S, False, k), k the slipping point whose root
-    vanishes at the end of the range beyond which the solution lies. The range: (L, H) from each
+    vanishes at the end of the range beyond which the solution lies (_nearer_end). The range: (L, H) from each
     slipping point's end (_slip_end), and the bound on a root, S a + sum_stick u_i / y within
     +-sum_slip cap_i (a = 1 + n_stick y_t / y). g is concave on it when every slipping point slips
     with direction 1, convex with -1 (the curve is convex), so the root is bracketed by an end or
@@ -281,9 +281,8 @@ def _exact_solution(law, y, y_t, state, contacts, guess, monotone):
     b_lo, b_hi = centre - spread, centre + spread
     lo, hi = max(b_lo, low_end), min(b_hi, high_end)
     if not lo < hi:                         # no S with every root and within the bound
-        if high_point >= 0 and high_end < max(low_end, b_lo):
-            return guess, False, high_point
-        return guess, False, low_point
+        return guess, False, _nearer_end(high_point >= 0 and high_end <= max(low_end, b_lo), high_end, high_point,
+                                         low_point >= 0 and low_end >= min(high_end, b_hi), low_end, low_point, guess)
     lo_in = lo if lo == b_lo else _inside(law, y, y_t, state, contacts, lo, hi, hi - lo)
     hi_in = hi if hi == b_hi else _inside(law, y, y_t, state, contacts, hi, lo, hi - lo)
     root, found = guess, False
@@ -329,13 +328,28 @@ def _exact_solution(law, y, y_t, state, contacts, guess, monotone):
     if found:
         _held_at(law, y, y_t, root, state, contacts, False)    # the forces at the root
         return root, True, -1
-    if high_point >= 0 and high_end < b_hi and lo_in < hi_in:
+    high, low = False, False
+    if high_point >= 0 and high_end < b_hi:
         g_h, _, _, _, _ = _held_at(law, y, y_t, hi_in, state, contacts, False)
-        if g_h < 0.0 or low_point < 0:
-            return guess, False, high_point
-    if low_point < 0:
-        return guess, False, high_point
-    return guess, False, low_point
+        high = g_h < 0.0
+    if low_point >= 0 and low_end > b_lo:
+        g_l, _, _, _, _ = _held_at(law, y, y_t, lo_in, state, contacts, False)
+        low = g_l > 0.0
+    return guess, False, _nearer_end(high, high_end, high_point, low, low_end, low_point, guess)
+
+
+@njit(cache=True, error_model='numpy', _nrt=False, inline='always')
+def _nearer_end(high, high_end, high_point, low, low_end, low_point, guess):
+    """Rule 2's point: the one at H (``high``: the solution lies beyond H) or at L (``low``), the
+    end nearer ``guess`` if both (the rule the same for a bow moving either way); -1 if neither
+    (rounding at an end: solve_contacts then stops)."""
+    if high and low:
+        return high_point if abs(high_end - guess) <= abs(low_end - guess) else low_point
+    if high:
+        return high_point
+    if low:
+        return low_point
+    return -1
 
 
 @njit(cache=True, error_model='numpy', _nrt=False, inline='always')
