@@ -102,208 +102,59 @@ def friction(curve: RateCurve, u: float, y: float, normal: float, previous: int)
     return direction * normal * float(curve.mu(speed)), direction
 
 
-def threshold(curve: RateCurve | None, yf: float) -> tuple[float, float]:
-    """(q*, s*): the least q = |u| (u towards the slipping side) at which a slipping branch has a
-    root, q* = inf over s > 0 of s + yf mu(s), and the sliding speed s* where it is reached (the
-    tangency of the load line with the curve; 0 when s + yf mu(s) rises from s = 0, i.e.
-    1 + yf mu'(0) >= 0, q* = yf mu_s). The plastic law (``curve`` None): q* = yf. yf = Y F."""
-    if curve is None:
-        return yf, 0.0
-    def turning(s):
-        return 1.0 + yf * float(curve.slope(s))
-    if turning(0.0) >= 0.0:
-        return yf * curve.mu_static, 0.0
-    top = 1.0
-    while turning(top) <= 0.0:
-        top *= 2.0
-    s = brentq(turning, 0.0, top, xtol=1e-300, rtol=BRENTQ_RTOL)
-    return s + yf * float(curve.mu(s)), s
-
-
-def branch(curve: RateCurve | None, u: float, y: float, load: float, direction: int, turn=None):
+def branch(curve: RateCurve | None, u: float, y: float, load: float, direction: int):
     """(f, df/du, sliding speed) of one point held on a branch: ``direction`` 0 stick (f = -u / y),
-    +-1 slip that way at the outer root of the load line (``curve`` None: the plastic law,
-    f = direction load); None if that slipping root does not exist. ``turn`` = threshold(curve,
-    Y load): the outer root is then bracketed on [s*, q - Y load mu_inf], where s + Y F mu(s) - q
-    rises from below 0 to at least 0."""
+    +-1 slip that way at the outermost root of slip_speeds (``curve`` None: the plastic law,
+    f = direction load); None if that slipping root does not exist."""
     if direction == 0:
         return -u / y, -1.0 / y, 0.0
-    yf, q = y * load, -direction * u
     if curve is None:
-        s = q - yf
+        s = -direction * u - y * load
         return (direction * load, 0.0, s) if s > 0.0 else None
-    q_min, s_min = threshold(curve, yf) if turn is None else turn
-    if not q > q_min:
+    speeds = slip_speeds(curve, u, y * load, direction)
+    if not speeds:
         return None
-    def mismatch(x):
-        return x - q + yf * float(curve.mu(x))
-
-    top = max(q - yf * curve.mu_inf, s_min)
-    s = top if mismatch(top) <= 0.0 else s_min if mismatch(s_min) >= 0.0 else brentq(
-        mismatch, s_min, top, xtol=1e-300, rtol=BRENTQ_RTOL)          # the guards: rounding next to q*
-    if s <= 0.0:
-        return None
+    s = max(speeds)
     slope = float(curve.slope(s))
-    return direction * load * float(curve.mu(s)), -load * slope / (1.0 + yf * slope), s
-
-
-SCAN = 64       # samples of g over the range when slipping points slip both ways
-
-
-class _Branches:
-    """g(S) = S - sum_i f_i(u_i + Y_t S) of N points on fixed branches (docs/model.md, "Torsion
-    between contacts"), the range of S where every slipping root exists, and the bound on any
-    root: S (1 + n_stick Y_t / Y) + sum_stick u_i / Y = sum_slip f_i, |f_i| <= cap_i."""
-
-    def __init__(self, curve, u, loads, caps, y, y_t, states):
-        self.curve, self.u, self.loads, self.y, self.y_t, self.states = curve, u, loads, y, y_t, states
-        stick = states == 0
-        self.turns = [None if stick[i] else threshold(curve, y * loads[i]) for i in range(u.size)]
-        a = 1.0 + stick.sum() * y_t / y
-        centre, spread = -u[stick].sum() / y / a, caps[~stick].sum() / a
-        spread += 1e-13 * (abs(centre) + spread + np.abs(u).sum() / y / a) + 1e-300    # beyond g's rounding
-        self.lo, self.hi = centre - spread, centre + spread        # g(lo) <= 0 <= g(hi)
-        self.low_end, self.high_end = -np.inf, np.inf              # the existence range (L, H)
-        self.low_point = self.high_point = -1
-        for i in np.flatnonzero(~stick):
-            end = (states[i] * -u[i] - self.turns[i][0]) / y_t * states[i]   # H_i (direction 1), L_i (-1)
-            if states[i] == 1 and end < self.high_end:
-                self.high_end, self.high_point = end, i
-            if states[i] == -1 and end > self.low_end:
-                self.low_end, self.low_point = end, i
-
-    def held(self, total):
-        """[(f, df/du, s)] of every point at S = ``total``, or None if a slipping root is missing."""
-        arriving = self.u + self.y_t * total
-        held = [branch(self.curve, arriving[i], self.y, self.loads[i], self.states[i], self.turns[i])
-                for i in range(self.u.size)]
-        return None if any(h is None for h in held) else held
-
-    def g(self, total):
-        """(g, g') at S = ``total`` (None where a root is missing)."""
-        held = self.held(total)
-        if held is None:
-            return None
-        return total - math.fsum(h[0] for h in held), 1.0 - self.y_t * sum(h[1] for h in held)
-
-    def inside(self, end, towards):
-        """The S nearest ``end`` (an end of the existence range) towards ``towards`` at which every
-        root exists: the end itself or a step in from it, the step doubling from rounding."""
-        step = 4e-16 * max(abs(end), abs(self.hi - self.lo), 1e-300)
-        total = end
-        while self.held(total) is None:
-            total = end + math.copysign(step, towards - end)
-            step *= 2.0
-        return total
-
-
-def _upward_root(b: _Branches, guess: float):
-    """Rule 1 of the hysteresis rule (docs/model.md): the root of g on the range where g crosses
-    zero upwards (g' > 0; the coupled counterpart of the outer root), the one nearest ``guess`` if
-    several; None if there is none. When every slipping point slips the same way g is concave
-    (direction 1) or convex (-1) on the range, so there is at most one: it is bracketed by the
-    range's end or the extremum of g (the root of g'); otherwise g is scanned at SCAN points."""
-    if not b.states.any():                          # all stick: g is linear
-        return 0.5 * (b.lo + b.hi)
-    lo, hi = max(b.lo, b.low_end), min(b.hi, b.high_end)
-    if not lo < hi:
-        return None
-    lo_in = lo if lo == b.lo else b.inside(lo, hi)
-    hi_in = hi if hi == b.hi else b.inside(hi, lo)
-    if not lo_in < hi_in:
-        return None
-    directions = set(b.states[b.states != 0].tolist())
-
-    def g(s):
-        return b.g(s)[0]
-
-    def dg(s):
-        return b.g(s)[1]
-
-    def root(a, c):
-        ga, gc = g(a), g(c)
-        if ga == 0.0:
-            return a
-        if gc == 0.0:
-            return c
-        return brentq(g, a, c, xtol=1e-300, rtol=BRENTQ_RTOL)
-
-    if len(directions) <= 1:
-        g_lo, g_hi = g(lo_in), g(hi_in)
-        if g_lo <= 0.0 <= g_hi:
-            return root(lo_in, hi_in)
-        if directions == {1}:                       # concave: g(lo) <= 0 > g(hi), the maximum between
-            if g_lo > 0.0:                          # g(lo) <= 0 but for rounding
-                return lo_in
-            if not (dg(lo_in) > 0.0 > dg(hi_in)):
-                return None
-            top = brentq(dg, lo_in, hi_in, xtol=1e-300, rtol=BRENTQ_RTOL)
-            return root(lo_in, top) if g(top) >= 0.0 else None
-        if g_hi < 0.0:                              # convex: g(hi) >= 0 but for rounding
-            return hi_in
-        if not (dg(lo_in) < 0.0 < dg(hi_in)):       # convex: g(lo) > 0 <= g(hi), the minimum between
-            return None
-        bottom = brentq(dg, lo_in, hi_in, xtol=1e-300, rtol=BRENTQ_RTOL)
-        return root(bottom, hi_in) if g(bottom) <= 0.0 else None
-    grid = np.linspace(lo_in, hi_in, SCAN)
-    values = [g(s) for s in grid]
-    roots = [root(grid[k], grid[k + 1]) for k in range(SCAN - 1) if values[k] < 0.0 <= values[k + 1]]
-    if values[0] == 0.0:
-        roots.append(grid[0])
-    return min(roots, key=lambda r: abs(r - guess)) if roots else None
-
-
-def _vanishing_point(b: _Branches, guess: float) -> int:
-    """Rule 2 (no solution on these branches): the slipping point whose root vanishes at an end of
-    the existence range beyond which the solution lies: H if g < 0 there (or, the range being
-    empty, H is below the bound on a root or below L), L if g > 0 there (or L is above the bound
-    or above H); if both, the end nearer ``guess`` (so that the rule is the same for a bow moving
-    either way)."""
-    lo, hi = max(b.lo, b.low_end), min(b.hi, b.high_end)
-    empty = not lo < hi
-    if empty:
-        high = b.high_point >= 0 and b.high_end <= max(b.low_end, b.lo)
-        low = b.low_point >= 0 and b.low_end >= min(b.high_end, b.hi)
-    else:
-        high = b.high_point >= 0 and b.high_end < b.hi and b.g(b.inside(b.high_end, lo))[0] < 0.0
-        low = b.low_point >= 0 and b.low_end > b.lo and b.g(b.inside(b.low_end, hi))[0] > 0.0
-    if high and low:
-        return b.high_point if abs(b.high_end - guess) <= abs(b.low_end - guess) else b.low_point
-    if high or low:
-        return b.high_point if high else b.low_point
-    raise RuntimeError("no upward root and no end beyond which it lies (rounding at an end)")
+    return direction * load * float(curve.mu(s)), -load * slope / (1.0 + y * load * slope), s
 
 
 def coupled_forces(curve: RateCurve | None, u: np.ndarray, loads: np.ndarray, caps: np.ndarray, y: float,
-                   y_t: float, states: np.ndarray, total: float):
+                   y_t: float, states: np.ndarray, total: float, iterations: int = 60):
     """(forces, sliding speeds, states, S) of N points sharing one torsional motion: point i moves
-    at u_i + y f_i + y_t S relative to the bow, S = sum f. The hysteresis rule of docs/model.md
-    ("Torsion between contacts"): the branches of the last step (``states``, changed in place)
-    are kept while g(S) = S - sum f_i(u_i + y_t S) has an upward root on them (_upward_root; the
-    one nearest ``total``, the last two steps' S extrapolated, if several) at which every
-    sticking point is within its limit |u_i + y_t S| <= y cap_i; without a root, the slipping
-    point whose root vanishes where the solution lies sticks (_vanishing_point); at a root, the
-    sticking point furthest beyond its limit slips the way its load line gives; at most 4N
-    changes."""
+    at u_i + y f_i + y_t S relative to the bow, S = sum f. For fixed branches S is the root of
+    g(S) = S - sum f_i(u_i + y_t S), found by Newton's method from ``total`` (the last two steps'
+    S extrapolated; bisection inside the bracket of the signs seen when a step leaves it or
+    g' <= 0); a slipping point whose root vanishes sticks if |u_i + y_t S| <= y cap_i, else slips the other way; at a root, the
+    sticking point furthest beyond that limit slips, and the solve goes on (docs/model.md,
+    "Torsion between contacts"). ``states`` is changed in place."""
     n = u.size
-    found = total
-    for _ in range(4 * n + 1):
-        b = _Branches(curve, u, loads, caps, y, y_t, states)
-        root = _upward_root(b, total)
-        if root is None:
-            states[_vanishing_point(b, total)] = 0
+    lo, hi, switches = -np.inf, np.inf, 0
+    forces, speeds = np.zeros(n), np.zeros(n)
+    for _ in range(iterations):
+        arriving = u + y_t * total
+        held = [branch(curve, arriving[i], y, loads[i], states[i]) for i in range(n)]
+        vanished = [i for i, h in enumerate(held) if h is None]
+        if vanished:
+            i = vanished[0]
+            states[i] = 0 if abs(arriving[i]) <= y * caps[i] else (1 if arriving[i] < 0.0 else -1)
+            lo, hi, switches = -np.inf, np.inf, switches + 1
             continue
-        found = root
-        arriving = u + y_t * root
-        excess = np.where(states == 0, np.abs(arriving) - y * caps, 0.0)
-        if excess.max() <= 0.0:
-            break
-        worst = int(np.argmax(excess))
-        states[worst] = 1 if arriving[worst] < 0.0 else -1
-    held = _Branches(curve, u, loads, caps, y, y_t, states).held(found)
-    if held is None:
-        raise RuntimeError(f"no solution of the coupled friction after {4 * n} branch changes (u = {u.tolist()})")
-    forces, _, speeds = (np.array(col) for col in zip(*held))
+        forces, slopes, speeds = (np.array(col) for col in zip(*held))
+        g, dg = total - math.fsum(forces), 1.0 - y_t * slopes.sum()
+        if abs(g) <= 1e-14 * (abs(total) + np.abs(forces).sum()) or switches > 4 * n:
+            excess = np.where(states == 0, np.abs(arriving) - y * caps, 0.0)
+            if excess.max() <= 0.0 or switches > 4 * n:
+                break
+            worst = int(np.argmax(excess))
+            states[worst] = 1 if arriving[worst] < 0.0 else -1
+            lo, hi, switches = -np.inf, np.inf, switches + 1
+            continue
+        lo, hi = (total, hi) if g < 0.0 else (lo, total)
+        new = total - g / dg if dg > 0.0 else total - g
+        if not lo < new < hi:
+            new = 0.5 * (lo + hi) if np.isfinite(lo) and np.isfinite(hi) else total - g
+        total = new
     return forces, speeds, states, math.fsum(forces)
 
 

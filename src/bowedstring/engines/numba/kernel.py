@@ -91,7 +91,6 @@ def _point_share(share, tilt_bow, tilt_share, n, i):
 # solve_contacts's last step); C_NORMAL the normal force [N].
 C_U, C_LOAD, C_CAP, C_FORCE, C_SPEED, C_TOTAL, C_AT, C_SLOPE, C_NORMAL = range(9)
 MAX_CONTACT_ITERATIONS = 60
-SCAN = 64                       # samples of g over the range when slipping points slip both ways (_exact_solution)
 
 
 @njit(cache=True, error_model='numpy', _nrt=False, inline='always')
@@ -132,348 +131,93 @@ def _newton_lands(total, dg, last, dg_last, step, size):
 
 
 @njit(cache=True, error_model='numpy', _nrt=False, inline='always')
-def _held_at(law, y, y_t, total, state, contacts, warm):
-    """(g, g', size, vanished, point) of the points on their branches at S = ``total``:
-    g(S) = S - sum_i f_i(u_i + y_t S), g' its slope, size = |S| + sum |f_i| (the scale of g's
-    rounding), how many slipping roots are missing there and the last such point (-1: none).
-    Each slipping point's root starts from its last one moved along its branch
-    (_predicted_speed) if ``warm``, else cold, as _slip_end finds the ends (within rounding of
-    an end, whether a root exists may depend on the start); found ones go to rows C_FORCE,
-    C_SPEED, C_AT, C_SLOPE."""
-    n_pts = state.size
-    sticking, u_stick, size = 0, 0.0, abs(total)
-    for i in range(n_pts):
-        if state[i] == 0:
-            sticking += 1
-            u_stick += contacts[C_U, i]
-            size += abs(contacts[C_U, i] + y_t * total) / y
-    g = total * (1.0 + sticking * y_t / y) + u_stick / y
-    dg = 1.0 + sticking * y_t / y
-    vanished, point = 0, -1
-    for i in range(n_pts):
-        if state[i] != 0:
-            ui = contacts[C_U, i] + y_t * total
-            guess = _predicted_speed(contacts, i, ui, state[i], y) if warm else 0.0
-            f, d, sp, ok = branch(law, ui, y, contacts[C_LOAD, i], state[i], guess)
-            if not ok:
-                vanished += 1
-                point = i
-                continue
-            contacts[C_FORCE, i], contacts[C_SPEED, i] = f, sp
-            contacts[C_AT, i], contacts[C_SLOPE, i] = ui, d
-            g -= f
-            dg -= y_t * d
-            size += abs(f)
-    return g, dg, size, vanished, point
-
-
-@njit(cache=True, error_model='numpy', _nrt=False)
-def _slip_end(law, y, y_t, i, direction, contacts):
-    """The S at which point i's slipping root on ``direction`` vanishes (H_i for 1, the root
-    existing for S < H_i; L_i for -1, existing for S > L_i): q = -direction (u_i + y_t S) at its
-    least value with a root, q*: y cap when the root just above q = y cap slides at s ~ 0 (no
-    tangency of the load line with the curve: the root vanishes at s = 0), else found by
-    bisection on whether the law's ``branch`` holds (none at q = 0; one at q = y cap)."""
-    load = contacts[C_LOAD, i]
-    top = y * contacts[C_CAP, i]
-    _, _, sp, ok = branch(law, -direction * top * (1.0 + 1e-9), y, load, direction, 0.0)
-    if ok and sp <= 1e-6 * top:
-        return direction * (-direction * contacts[C_U, i] - top) / y_t
-    lo, hi = 0.0, top * (1.0 + 1e-9) + 1e-300
-    for _ in range(1100):
-        mid = 0.5 * (lo + hi)
-        if not (lo < mid < hi) or hi - lo <= 1e-15 * hi:
-            break
-        _, _, _, ok = branch(law, -direction * mid, y, load, direction, 0.0)
-        if ok:
-            hi = mid
-        else:
-            lo = mid
-    return direction * (-direction * contacts[C_U, i] - hi) / y_t
-
-
-@njit(cache=True, error_model='numpy', _nrt=False)
-def _inside(law, y, y_t, state, contacts, end, towards, scale):
-    """The S nearest ``end`` (an end of the range where every slipping root exists) towards
-    ``towards`` at which they all exist: ``end`` or a step in, doubling from rounding."""
-    step = 4e-16 * max(abs(end), scale, 1e-300)
-    total = end
-    for _ in range(2000):
-        _, _, _, vanished, _ = _held_at(law, y, y_t, total, state, contacts, False)
-        if vanished == 0:
-            break
-        total = end + step if towards > end else end - step
-        step *= 2.0
-    return total
-
-
-@njit(cache=True, error_model='numpy', _nrt=False)
-def _zero_between(law, y, y_t, state, contacts, a, c, slope):
-    """The S in [a, c] where g (``slope`` False) or g' (True) changes sign, by the Illinois
-    variant of regula falsi, to rounding of S (or |g| <= 1e-15 size)."""
-    ga, dga, size, _, _ = _held_at(law, y, y_t, a, state, contacts, False)
-    gc, dgc, _, _, _ = _held_at(law, y, y_t, c, state, contacts, False)
-    fa = dga if slope else ga
-    fc = dgc if slope else gc
-    if fa == 0.0:
-        return a
-    if fc == 0.0:
-        return c
-    side = 0
-    for _ in range(200):
-        if abs(c - a) <= 4e-16 * max(abs(a), abs(c)):
-            break
-        m = (a * fc - c * fa) / (fc - fa)
-        if not (min(a, c) < m < max(a, c)):
-            m = 0.5 * (a + c)
-        gm, dgm, size, _, _ = _held_at(law, y, y_t, m, state, contacts, False)
-        fm = dgm if slope else gm
-        if fm == 0.0 or (not slope and abs(gm) <= 1e-15 * size):
-            return m
-        if (fm < 0.0) == (fa < 0.0):
-            a, fa = m, fm
-            if side == -1:
-                fc *= 0.5
-            side = -1
-        else:
-            c, fc = m, fm
-            if side == 1:
-                fa *= 0.5
-            side = 1
-    return a if abs(fa) < abs(fc) else c
-
-
-@njit(cache=True, error_model='numpy', _nrt=False)
-def _exact_solution(law, y, y_t, state, contacts, guess, monotone):
-    """The hysteresis rule on the current branches (docs/model.md, "Torsion between contacts"),
-    computed from the range where every slipping root exists, for the steps where the Newton
-    path of _branch_solution does not certify its outcome: (S, True, -1) at the upward root of g
-    (the one nearest ``guess`` if several), else (S, False, k), k the slipping point whose root
-    vanishes at the end of the range beyond which the solution lies (_nearer_end). The range: (L, H) from each
-    slipping point's end (_slip_end), and the bound on a root, S a + sum_stick u_i / y within
-    +-sum_slip cap_i (a = 1 + n_stick y_t / y). g is concave on it when every slipping point slips
-    with direction 1, convex with -1 (the curve is convex), so the root is bracketed by an end or
-    the extremum; with both directions g is scanned at SCAN points, unless ``monotone`` (g' > 0
-    shown on the whole range: one root at most, between the ends if g changes sign there)."""
-    n_pts = state.size
-    sticking, u_stick, caps, u_size = 0, 0.0, 0.0, 0.0
-    low_end, high_end, low_point, high_point = -np.inf, np.inf, -1, -1
-    plus, minus = False, False
-    for i in range(n_pts):
-        u_size += abs(contacts[C_U, i])
-        if state[i] == 0:
-            sticking += 1
-            u_stick += contacts[C_U, i]
-        else:
-            caps += contacts[C_CAP, i]
-            end = _slip_end(law, y, y_t, i, state[i], contacts)
-            if state[i] == 1:
-                plus = True
-                if end < high_end:
-                    high_end, high_point = end, i
-            else:
-                minus = True
-                if end > low_end:
-                    low_end, low_point = end, i
-    a = 1.0 + sticking * y_t / y
-    centre, spread = -u_stick / y / a, caps / a
-    spread += 1e-13 * (abs(centre) + spread + u_size / y / a) + 1e-300      # beyond g's rounding
-    b_lo, b_hi = centre - spread, centre + spread
-    lo, hi = max(b_lo, low_end), min(b_hi, high_end)
-    if not lo < hi:                         # no S with every root and within the bound
-        return guess, False, _nearer_end(high_point >= 0 and high_end <= max(low_end, b_lo), high_end, high_point,
-                                         low_point >= 0 and low_end >= min(high_end, b_hi), low_end, low_point, guess)
-    lo_in = lo if lo == b_lo else _inside(law, y, y_t, state, contacts, lo, hi, hi - lo)
-    hi_in = hi if hi == b_hi else _inside(law, y, y_t, state, contacts, hi, lo, hi - lo)
-    root, found = guess, False
-    if lo_in < hi_in:
-        g_lo, dg_lo, _, _, _ = _held_at(law, y, y_t, lo_in, state, contacts, False)
-        g_hi, dg_hi, _, _, _ = _held_at(law, y, y_t, hi_in, state, contacts, False)
-        if monotone or not (plus and minus):
-            if g_lo <= 0.0 <= g_hi:
-                root, found = _zero_between(law, y, y_t, state, contacts, lo_in, hi_in, False), True
-            elif monotone:
-                pass
-            elif plus:                                  # concave: the maximum between
-                if g_lo > 0.0:
-                    root, found = lo_in, True
-                elif dg_lo > 0.0 > dg_hi:
-                    top = _zero_between(law, y, y_t, state, contacts, lo_in, hi_in, True)
-                    g_top, _, _, _, _ = _held_at(law, y, y_t, top, state, contacts, False)
-                    if g_top >= 0.0:
-                        root, found = _zero_between(law, y, y_t, state, contacts, lo_in, top, False), True
-            else:                                       # convex: the minimum between
-                if g_hi < 0.0:
-                    root, found = hi_in, True
-                elif dg_lo < 0.0 < dg_hi:
-                    bottom = _zero_between(law, y, y_t, state, contacts, lo_in, hi_in, True)
-                    g_bottom, _, _, _, _ = _held_at(law, y, y_t, bottom, state, contacts, False)
-                    if g_bottom <= 0.0:
-                        root, found = _zero_between(law, y, y_t, state, contacts, bottom, hi_in, False), True
-        else:
-            g_last = g_lo
-            if g_lo == 0.0:
-                root, found = lo_in, True
-            s_last = lo_in
-            for k in range(1, SCAN):
-                s = hi_in if k == SCAN - 1 else lo_in + (hi_in - lo_in) * k / (SCAN - 1)
-                g_k, _, _, vanished, _ = _held_at(law, y, y_t, s, state, contacts, False)
-                if vanished > 0:                        # rounding at an end
-                    continue
-                if g_last < 0.0 <= g_k:
-                    r = _zero_between(law, y, y_t, state, contacts, s_last, s, False)
-                    if not found or abs(r - guess) < abs(root - guess):
-                        root, found = r, True
-                g_last, s_last = g_k, s
-    if found:
-        _held_at(law, y, y_t, root, state, contacts, False)    # the forces at the root
-        return root, True, -1
-    high, low = False, False
-    if high_point >= 0 and high_end < b_hi:
-        g_h, _, _, _, _ = _held_at(law, y, y_t, hi_in, state, contacts, False)
-        high = g_h < 0.0
-    if low_point >= 0 and low_end > b_lo:
-        g_l, _, _, _, _ = _held_at(law, y, y_t, lo_in, state, contacts, False)
-        low = g_l > 0.0
-    return guess, False, _nearer_end(high, high_end, high_point, low, low_end, low_point, guess)
-
-
-@njit(cache=True, error_model='numpy', _nrt=False, inline='always')
-def _nearer_end(high, high_end, high_point, low, low_end, low_point, guess):
-    """Rule 2's point: the one at H (``high``: the solution lies beyond H) or at L (``low``), the
-    end nearer ``guess`` if both (the rule the same for a bow moving either way); -1 if neither
-    (rounding at an end: solve_contacts then stops)."""
-    if high and low:
-        return high_point if abs(high_end - guess) <= abs(low_end - guess) else low_point
-    if high:
-        return high_point
-    if low:
-        return low_point
-    return -1
-
-
-@njit(cache=True, error_model='numpy', _nrt=False, inline='always')
-def _branch_solution(law, y, y_t, state, contacts, total, guess):
-    """The hysteresis rule's outcome on the current branches (_exact_solution), by Newton's
-    method from ``total`` where it can be certified: with every slipping point slipping one way
-    g is concave (direction 1) or convex (-1), so a root reached with g' > 0 is the only upward
-    one, and a Newton step from a point where direction g < 0 < g' that lands beyond the end of
-    one slipping root only (that root missing, the others present) shows there is none (the
-    tangent bounds g) and names the point whose root vanishes there. Newton's steps are kept
-    inside the bracket of the signs seen (bisection when g' <= 0 or a step leaves it); a converged
-    step's own error below a tenth of the tolerance takes the forces at its landing point to
-    first order (_newton_lands). Anything else: _exact_solution. Returns (S, found, point)."""
-    n_pts = state.size
-    direction, mixed = 0, False
-    sticking, u_stick, caps = 0, 0.0, 0.0
-    for i in range(n_pts):
-        if state[i] == 0:
-            sticking += 1
-            u_stick += contacts[C_U, i]
-            continue
-        caps += contacts[C_CAP, i]
-        if direction == 0:
-            direction = state[i]
-        elif state[i] != direction:
-            mixed = True
-    if direction == 0:                              # all stick: linear
-        return -u_stick / (y + n_pts * y_t), True, -1
-    a = 1.0 + sticking * y_t / y
-    if mixed:                                       # unique root if g' > 0 everywhere: df_i/du is largest at s = 0
-        slope = a
-        for i in range(n_pts):
-            if state[i] != 0:
-                q = y * contacts[C_CAP, i] * (1.0 + 1e-9) + 1e-300
-                _, d, sp, ok = branch(law, -state[i] * q, y, contacts[C_LOAD, i], state[i], 0.0)
-                if not (ok and sp <= 1e-6 * q):     # a tangency: df/du unbounded
-                    slope = -1.0
-                    break
-                slope -= y_t * d
-        if slope <= 0.0:
-            return _exact_solution(law, y, y_t, state, contacts, guess, False)
-        direction = 1                               # g increasing: the near side is g < 0
-    bound = direction * (-u_stick / y - direction * caps) / a      # x = direction S: g direction <= 0 below it
-    near, far, far_point = -np.inf, np.inf, -1      # in x: the sides of the upward root seen
-    last, dg_last = np.nan, np.nan
-    certified = False                               # total is a Newton step from a near point
-    tried_bound = False
-    for _ in range(MAX_CONTACT_ITERATIONS):
-        g, dg, size, vanished, point = _held_at(law, y, y_t, total, state, contacts, True)
-        x = direction * total
-        new = np.nan
-        if vanished > 0:
-            if mixed:
-                break
-            if vanished == 1 and (certified or x == bound):
-                return total, False, point          # the tangent (or the bound) shows no root before that end
-            if x < far:
-                far, far_point = x, (point if vanished == 1 else -1)
-        elif abs(g) <= 1e-14 * size and dg > 0.0:
-            return total, True, -1
-        elif direction * g < 0.0 and dg > 0.0:
-            near = max(near, x)
-            new = total - g / dg
-            if direction * new >= far:
-                if far_point >= 0:
-                    return total, False, far_point
-                break
-            if _newton_lands(total, dg, last, dg_last, new - total, size):
-                for i in range(n_pts):              # the forces at the landing point, to first order
-                    if state[i] != 0:
-                        ui = contacts[C_U, i] + y_t * new
-                        contacts[C_SPEED, i] = _predicted_speed(contacts, i, ui, state[i], y)
-                        contacts[C_FORCE, i] += contacts[C_SLOPE, i] * y_t * (new - total)
-                return new, True, -1
-            last, dg_last = total, dg
-        elif x < far:
-            far, far_point = x, -1
-        certified = not np.isnan(new)
-        if not certified:                           # from the far side: bisect, or start at the bound
-            if near > -np.inf and far < np.inf:
-                if far - near <= 4e-16 * max(abs(near), abs(far)):
-                    break
-                new = direction * 0.5 * (near + far)
-            elif not tried_bound:
-                new = direction * bound
-                tried_bound = True
-            else:
-                break
-            last = np.nan
-        total = new
-    return _exact_solution(law, y, y_t, state, contacts, guess, mixed)
-
-
-@njit(cache=True, error_model='numpy', _nrt=False, inline='always')
 def solve_contacts(law, y, y_t, state, contacts):
     """The friction forces of all N points at once when they share a torsional motion (the
     torsional line under the bow taken as rigid within a step; docs/model.md, "Torsion between
     contacts"): point i moves at v_i - v_bow = u_i + y f_i + y_t S, S = sum_j f_j, i.e.
     v = v_h + A f with A = y I + y_t 1 1^T. For given branches (stick or slip per point) each f_i is
     a function of S alone, so S solves the scalar equation g(S) = S - sum_i f_i(u_i + y_t S) = 0.
-    The hysteresis rule (McIntyre, Schumacher & Woodhouse 1983, for the whole bow; docs/model.md):
-    the points keep the last step's branches while g has an upward root on them (g' > 0, the one
-    nearest the last two steps' S extrapolated if several: _branch_solution) at which every
-    sticking point is within its limit; without one, the slipping point whose root vanishes where
-    the solution lies sticks; at a root, the sticking point furthest beyond its limit slips (in
-    the direction its load line dictates); at most 4N changes. The law enters through its
-    ``branch`` (law.CompiledLaw). ``contacts`` rows C_U, C_LOAD, C_CAP filled by the caller;
-    returns S and leaves f and speeds in its rows, the branches in ``state``."""
+    The sticking points' part is linear (f_i = -(u_i + y_t S) / y), so with none slipping S is
+    closed-form; else Newton's method from the last two steps' S extrapolated, g' = 1 + n_stick
+    y_t / y - y_t sum_slip df_i/du (bisection inside the bracket of the signs seen when g' <= 0 or
+    a step leaves it) until |g| <= 1e-14 (|S| + sum |f_i|), or until a converged step's own error
+    is a tenth of that (_newton_lands: the forces at its landing point then to first order, one
+    evaluation of the law fewer); each slipping point's root starts from its last one moved along
+    its branch to the new S (_predicted_speed). Branches start at the previous
+    states and follow the hysteresis rule of McIntyre, Schumacher & Woodhouse (1983), applied to
+    the whole bow: a slipping point whose root vanishes sticks if it can, else slips the other
+    way; once the forces agree, the sticking point furthest beyond its limit slips (in the
+    direction its load line dictates) and the solve goes on. The law enters through its
+    ``branch`` (law.CompiledLaw). ``contacts`` rows C_U, C_LOAD, C_CAP
+    filled by the caller; returns S and leaves f and speeds in its rows, the branches in
+    ``state``."""
     n_pts = state.size
-    guess = 2.0 * contacts[C_TOTAL, 0] - contacts[C_TOTAL, 1]      # the last two steps' S, extrapolated
-    total = guess
-    for _ in range(4 * n_pts + 1):
-        total, found, point = _branch_solution(law, y, y_t, state, contacts, total, guess)
-        if not found:
-            if point < 0:
+    total = 2.0 * contacts[C_TOTAL, 0] - contacts[C_TOTAL, 1]      # the last two steps' S, extrapolated
+    lo, hi = -np.inf, np.inf
+    switches = 0
+    last, dg_last = np.nan, np.nan                      # the last evaluation on these branches (none: NaN)
+    for _ in range(MAX_CONTACT_ITERATIONS):
+        sticking, u_stick, size = 0, 0.0, abs(total)
+        for i in range(n_pts):
+            if state[i] == 0:
+                sticking += 1
+                u_stick += contacts[C_U, i]
+                size += abs(contacts[C_U, i] + y_t * total) / y
+        settled = sticking == n_pts
+        if settled:                                     # all stick: linear
+            total = -u_stick / (y + n_pts * y_t)
+        else:
+            g = total * (1.0 + sticking * y_t / y) + u_stick / y
+            dg = 1.0 + sticking * y_t / y
+            vanished = -1
+            for i in range(n_pts):
+                if state[i] != 0:
+                    ui = contacts[C_U, i] + y_t * total
+                    f, d, sp, ok = branch(law, ui, y, contacts[C_LOAD, i], state[i],
+                                          _predicted_speed(contacts, i, ui, state[i], y))
+                    if not ok:
+                        vanished = i
+                        break
+                    contacts[C_FORCE, i], contacts[C_SPEED, i] = f, sp
+                    contacts[C_AT, i], contacts[C_SLOPE, i] = ui, d
+                    g -= f
+                    dg -= y_t * d
+                    size += abs(f)
+            if vanished >= 0:                           # a slipping root vanished: the rule's next branch
+                ui = contacts[C_U, vanished] + y_t * total
+                state[vanished] = 0 if abs(ui) <= y * contacts[C_CAP, vanished] else (1 if ui < 0.0 else -1)
+                contacts[C_SPEED, vanished] = 0.0
+                lo, hi = -np.inf, np.inf
+                last = np.nan
+                switches += 1
+                continue
+            settled = abs(g) <= 1e-14 * size
+            if not settled:
+                if g < 0.0:
+                    lo = total
+                else:
+                    hi = total
+                new = total - g / dg if dg > 0.0 else total - g
+                if not lo < new < hi:
+                    new = 0.5 * (lo + hi) if lo > -np.inf and hi < np.inf else total - g
+                elif dg > 0.0 and _newton_lands(total, dg, last, dg_last, new - total, size):
+                    for i in range(n_pts):              # the forces at the landing point, to first order
+                        if state[i] != 0:
+                            ui = contacts[C_U, i] + y_t * new
+                            contacts[C_SPEED, i] = _predicted_speed(contacts, i, ui, state[i], y)
+                            contacts[C_FORCE, i] += contacts[C_SLOPE, i] * y_t * (new - total)
+                    settled = True
+                last, dg_last = total, dg
+                total = new
+        if settled:
+            worst = _worst_stick(y, y_t, total, state, contacts)
+            if worst < 0 or switches > 4 * n_pts:
                 break
-            state[point] = 0
-            contacts[C_SPEED, point] = 0.0
-            continue
-        worst = _worst_stick(y, y_t, total, state, contacts)
-        if worst < 0:
-            break
-        state[worst] = 1 if contacts[C_U, worst] + y_t * total < 0.0 else -1
-        contacts[C_SPEED, worst] = 0.0
+            state[worst] = 1 if contacts[C_U, worst] + y_t * total < 0.0 else -1
+            contacts[C_SPEED, worst] = 0.0
+            lo, hi = -np.inf, np.inf
+            last = np.nan
+            switches += 1
     forces = 0.0
     for i in range(n_pts):
         if state[i] == 0:
