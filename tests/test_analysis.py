@@ -610,8 +610,10 @@ def test_the_lowpass_keeps_a_ramp_and_its_cutoff_stays_below_nyquist():
 @pytest.mark.parametrize("name, refused, edge", [
     ("max_decay_db_per_period", 0.0, 1e-6),       # a fall of 0 dB per period would call every steady note decaying
     ("max_decay_db_per_period", -0.1, 50.0),
-    ("period_tolerance", 0.0, 0.25),              # the lag search: (0, 25 %] of 1/f0
+    ("period_tolerance", 0.0, 0.25),              # a period against another: (0, 25 %]
     ("period_tolerance", 0.26, 1e-3),
+    ("lag_search", 0.0, 0.25),                    # the lag search: (0, 25 %] of 1/f0
+    ("lag_search", 0.26, 1e-3),
     ("min_stick", 0.51, 0.5),                     # a bridged stick: at most half a period
     ("partial_resolution", 0.11, 0.1),
 ])

@@ -160,7 +160,9 @@ def indicator(on, off, n):
 
 @njit(**JIT)
 def resolved(mask, width):
-    """``mask`` seen at a resolution of ``width`` indices (slips.resolved)."""
+    """The 1-d boolean ``mask`` seen at a resolution of ``width`` indices: False gaps shorter than
+    ``width`` between True runs filled, then True runs shorter than ``width`` dropped (width <= 1:
+    ``mask`` itself)."""
     if width <= 1:
         return mask
     n = mask.size

@@ -99,7 +99,6 @@ class Criteria:
         return {f.name: getattr(self, f.name) for f in fields(self)}
 
 
-
 @cache
 def _defaults(cls) -> Criteria:
     """``cls()``, made once."""
