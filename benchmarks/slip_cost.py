@@ -98,12 +98,15 @@ def measure(label, hairs, force, duration, repeats):
 
     kernel_s = cpu_best(whole, repeats)
     ki = state.inputs
-    y, y_t = float(ki.adm.sum()), float(ki.adm[1]) if ki.adm.size > 1 else 0.0
+    coupled_bow = hairs > 1 and ki.adm.size > len(ki.gap_lag)
+    # the coupled solve's point admittance is the transverse family's (kernel._coupled_step), the
+    # single point's the sum over the families (kernel._loop)
+    y = float(ki.adm[0]) if coupled_bow else float(ki.adm.sum())
+    y_t = float(ki.adm[1]) if ki.adm.size > 1 else 0.0
     v_bow = ki.v_bow[:, None]
     f = outputs["friction_force"]
     st = outputs["state"].astype(np.int8)
     totals = f.sum(axis=1)
-    coupled_bow = hairs > 1 and ki.adm.size > len(ki.gap_lag)
     u = outputs["velocity"] - v_bow - y * f - (y_t * totals[:, None] if coupled_bow else 0.0)
     loads = np.ascontiguousarray(ki.f_bow[:, None] * ki.share[None, :])
     caps = loads * state.params.mu_s
