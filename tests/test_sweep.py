@@ -146,6 +146,55 @@ def test_a_sweep_over_hairs_stores_each_cells_maps_on_its_own_points(tmp_path):
         np.testing.assert_array_equal(ds[WAVE[0]].values[index], alone[WAVE[0]])
 
 
+def _files(root) -> dict:
+    """Every file under ``root`` (relative name -> bytes)."""
+    return {str(f.relative_to(root)): f.read_bytes() for f in sorted(root.rglob("*")) if f.is_file()}
+
+
+def test_chunk_files_are_the_bytes_zarr_writes(tmp_path):
+    """store.Writer writes its chunks as files (sweep/chunks.py): the same files, byte for byte,
+    as Zarr's own writes of the same batches, on a sweep over hairs with a thermal law (maps of
+    fewer points than the store's, temperatures in float16); a waveform all NaN (the fill value)
+    and a figure all NaN leave no chunk, as in Zarr, and a chunk written before is removed."""
+    from bowedstring.sweep.cell import MAP_SAMPLES, MAPS, WAVE_SAMPLES
+
+    sweep = Sweep("sweep", (parse_axis("hairs=1,3"), parse_range("beta", "0.05:0.2:3")),
+                  {"duration": 0.05, "friction": "enhanced-thermal"})
+    rng = np.random.default_rng(1)
+
+    def figures(index, wave):
+        points = sweep.arguments(index)["hairs"]
+        return {"regime": index[1], "slips_per_period": rng.random(), "partial_slips_per_period": -0.0,
+                "frequency_hz": 146.8 + rng.random(), "flattening_cents": rng.normal(),
+                "transient_periods": np.inf, "max_temperature_rise_k": np.nan,
+                WAVE[0]: wave.astype(np.float32),
+                "state_tail": rng.integers(-1, 2, (MAP_SAMPLES, points)).astype(MAPS["state_tail"][0]),
+                "temperature_tail": rng.random((MAP_SAMPLES, points)).astype(MAPS["temperature_tail"][0])}
+
+    cells = list(sweep.indices())
+    batches = [[(i, figures(i, rng.normal(size=WAVE_SAMPLES))) for i in cells[:4]],
+               [(cells[4], figures(cells[4], np.full(WAVE_SAMPLES, np.nan)))],
+               [(cells[0], figures(cells[0], np.full(WAVE_SAMPLES, np.nan)))]]     # rewritten: no chunk
+    stores = []
+    for through_zarr in (False, True):
+        path = tmp_path / f"zarr-{through_zarr}.zarr"
+        with store.session(path, sweep, sweep.validate()) as (group, _):
+            writer = store.Writer(group)
+            assert all(writer.files[name] is not None for name in FIGURES + list(MAPS))
+            if through_zarr:
+                writer.files = dict.fromkeys(writer.files)
+            for batch in batches:
+                writer.write(batch)
+        stores.append(_files(path))
+    ours, zarrs = stores
+    assert sorted(ours) == sorted(zarrs)
+    assert {k for k in ours if k.startswith(WAVE[0] + "/c/")} == {f"{WAVE[0]}/c/{i}/{j}/0" for i, j in cells[1:4]}
+    assert "max_temperature_rise_k/c/0/0" not in ours
+    for name in ours:
+        if not name.endswith("zarr.json"):          # the metadata holds the provenance's time
+            assert ours[name] == zarrs[name], name
+
+
 def test_rerun_of_a_finished_sweep_computes_nothing(reference, tmp_path):
     path, ds = reference
     report = run_sweep(small_sweep(), path, workers=1)

@@ -45,6 +45,7 @@ from ..atomic import TEMP_PREFIX, describe_os_error, replacing
 from ..errors import OutputError, ParameterError, StoreError
 from ..provenance import provenance
 from .cell import MAP_SAMPLES, MAPS, NO_POINT, RESULTS, WAVE, WAVE_PERIODS, WAVE_SAMPLES
+from .chunks import ChunkFiles
 from .grid import SWEEPABLE
 from .spec import Sweep
 
@@ -253,24 +254,50 @@ class Writer:
     relies on (module docstring). The arrays are opened once (a metadata read each, 1-3 ms), and
     the one-chunk arrays (the figures of cell.RESULTS and ``done``) are read once, when the
     writer is made, kept here and written whole at each ``write``: none is read back, changed and
-    rewritten per batch."""
+    rewritten per batch. Chunks are written as files (chunks.ChunkFiles: Zarr's bytes, without
+    its per-chunk Python), through Zarr for an array in another layout."""
 
     def __init__(self, group: zarr.Group):
         self.arrays = dict(group.arrays())
+        self.files = {name: ChunkFiles.of(array) for name, array in self.arrays.items()}
         self.grids = {name: self.arrays[name][...] for name in (*RESULTS, FLAGS)}
+
+    def _whole(self, name: str) -> None:
+        """Write the one-chunk array ``name`` from its grid."""
+        files = self.files[name]
+        if files is None:
+            self.arrays[name][...] = self.grids[name]
+        else:
+            files.write((0,) * self.grids[name].ndim, self.grids[name])
 
     def write(self, results: list[tuple[tuple, dict]]) -> None:
         """Store the figures of ``results``, (cell index, cell.figures) pairs, and mark them done."""
         where = tuple(np.array(i) for i in zip(*(index for index, _ in results)))
         for name, (dtype, _, _) in RESULTS.items():
             self.grids[name][where] = np.array([r[name] for _, r in results], dtype=dtype)
-            self.arrays[name][...] = self.grids[name]
+            self._whole(name)
         for name in (WAVE[0], *MAPS):
             records = [(index, r[name]) for index, r in results if name in r]
             if records and name in self.arrays:          # stores made before the maps have none
-                _write_records(self.arrays[name], records)
+                self._records(name, records)
         self.grids[FLAGS][where] = True                  # only now: the data of these cells is stored
-        self.arrays[FLAGS][...] = self.grids[FLAGS]
+        self._whole(FLAGS)
+
+    def _records(self, name: str, records: list[tuple[tuple, np.ndarray]]) -> None:
+        """Write each (cell index, record) of a batch into the per-cell array ``name``, a chunk per
+        cell (cells first, then the record's axes; a record may be shorter than the chunk along
+        them, a bow with fewer points: the rest is the fill value)."""
+        files = self.files[name]
+        if files is None:
+            _write_records(self.arrays[name], records)
+            return
+        inner = files.shape[len(records[0][0]):]
+        for index, record in records:
+            if record.shape != inner:
+                whole = np.full(inner, files.fill, dtype=files.dtype)
+                whole[tuple(slice(n) for n in record.shape)] = record
+                record = whole
+            files.write(index + (0,) * len(inner), record.reshape(files.shape))
 
 
 def _write_records(array: zarr.Array, records: list[tuple[tuple, np.ndarray]]) -> None:
