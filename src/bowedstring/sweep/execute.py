@@ -285,7 +285,7 @@ class _Flushes:
     stored in the last FLUSH_S seconds (the sweep's first batch, too), else held until
     FLUSH_S seconds have passed since the last store or FLUSH_CELLS cells are held. So the store
     is written at most about once per FLUSH_S (each write rewrites its one-chunk figure arrays
-    whole, about 1 ms each: store.Writer), and a crash loses at most the cells finished in the
+    whole: store.Writer), and a crash loses at most the cells finished in the
     last FLUSH_S seconds; an error other than the store's own stores what is held first."""
 
     def __init__(self, writer, advance):

@@ -15,8 +15,9 @@ What a reader may rely on (docs/reliability.md):
   writes (``session``; no lock file, so the store holds only Zarr objects); the operating system
   drops the lock when the process ends, however it ends, so a killed sweep never leaves the
   store locked;
-* a cell marked done has its data: Zarr 3's local store writes each chunk to a temporary file
-  and renames it into place, so every chunk is old or new, never torn; ``Writer.write`` stores
+* a cell marked done has its data: each chunk is written to a temporary file and renamed into
+  place (chunks.py; Zarr 3's local store does the same for the metadata), so every chunk is old
+  or new, never torn; ``Writer.write`` stores
   a batch's figures, then its waveforms, then its done flags, and the lock rules out a second
   writer of the same chunks (the writer keeps the one-chunk arrays in memory and writes them
   whole), so ``done`` never runs ahead of the data;
