@@ -93,6 +93,37 @@ def test_resolution_merges_and_drops_short_partial_slips():
     assert [list(p) for p in per_point] == [[30], [], []]
 
 
+@pytest.mark.parametrize("stick", [0.9, 0.5, 0.05])
+def test_partial_slips_of_random_records_follow_their_definition(stick):
+    """On random stick/slip records (each point sticking with probability ``stick``, mostly
+    sticking as in Helmholtz motion or mostly slipping), main slips at random: each point's
+    partial slips are its runs of slipping that overlap no main slip and during which some point
+    sticks, found here run by run, and the events are the runs of their union."""
+    rng = np.random.default_rng(int(stick * 100))
+    n, points = 400, 4
+    state = np.where(rng.random((n, points)) < stick, 0, rng.choice([-1, 1], (n, points))).astype(np.int8)
+    on = np.sort(rng.choice(n - 10, 6, replace=False))
+    off = on + rng.integers(1, 10, on.size)
+    main = np.zeros(n, bool)
+    for a, b in zip(on, off):
+        main[a:b] = True
+    expected, union = [], np.zeros(n, bool)
+    for i in range(points):
+        slipping = np.concatenate(([False], state[:, i] != 0, [False]))
+        starts, ends = np.flatnonzero(~slipping[:-1] & slipping[1:]), np.flatnonzero(slipping[:-1] & ~slipping[1:])
+        kept = [a for a, b in zip(starts, ends) if not main[a:b].any() and (state[a:b] == 0).any()]
+        expected.append(kept)
+        for a, b in zip(starts, ends):
+            union[a:b] |= a in kept
+    rec = Record(f0=10.0, q1=100.0, beta=0.1, start="helmholtz", sample_rate=1000.0, bridge_force=np.zeros(n), every=1,
+                 bow_velocity=np.ones(n), state=state, velocity=np.zeros((n, points), np.float32),
+                 weights=np.full(points, 1 / points), points=np.arange(points), n_points=points)
+    events, per_point = slips.partial_slip_onsets(rec, on, off)
+    assert [list(p) for p in per_point] == expected
+    padded = np.concatenate(([False], union))
+    np.testing.assert_array_equal(events, np.flatnonzero(~padded[:-1] & padded[1:]))
+
+
 def test_dot_products_and_line_fits_to_rounding():
     """The autocorrelation (dot products in the order that vectorises) and the straight-line
     slopes (closed form) agree with NumPy's np.dot and np.polyfit to ROUNDING."""

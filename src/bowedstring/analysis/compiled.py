@@ -229,27 +229,32 @@ def partial_slips(state, on, off, width):
     """(event onsets, every point's onsets in point order, onsets per point) of the partial slips
     (slips.partial_slip_onsets), given the main slips [on, off): a point's runs of slipping that
     overlap no main slip and during which some point sticks, seen at a resolution of ``width``
-    (``resolved``). One pass over the record, row by row."""
+    (``resolved``). One pass over the record, row by row; a row at which every point sticks
+    while none was slipping ends and starts no run, and is only counted (most of a period in
+    Helmholtz motion: a third less time there)."""
     n, points = state.shape
     in_main = np.zeros(n + 1, np.int64)              # record times before j inside a main slip
     part_sticks = np.zeros(n + 1, np.int64)          # record times before j at which some point sticks
     main = indicator(on, off, n)
-    for j in range(n):
-        in_main[j + 1] = in_main[j] + main[j]
-        whole = True
-        for i in range(points):
-            if state[j, i] == 0:
-                whole = False
-        part_sticks[j + 1] = part_sticks[j] + (not whole)
     run_on = np.empty((points, n // 2 + 1), np.int64)     # each point's partial slips [run_on, run_off)
     run_off = np.empty((points, n // 2 + 1), np.int64)
     counts = np.zeros(points, np.int64)
     began = np.full(points, -1, np.int64)            # where each point's current run of slipping began
+    open_runs = 0                                    # points whose run of slipping is under way
     for j in range(n + 1):
+        sticking = 0
+        if j < n:
+            for i in range(points):
+                sticking += state[j, i] == 0
+            in_main[j + 1] = in_main[j] + main[j]
+            part_sticks[j + 1] = part_sticks[j] + (sticking > 0)
+        if open_runs == 0 and sticking == points:
+            continue
         for i in range(points):
             slipping = j < n and state[j, i] != 0
             if slipping and began[i] < 0:
                 began[i] = j
+                open_runs += 1
             elif not slipping and began[i] >= 0:
                 a = began[i]
                 if in_main[j] == in_main[a] and part_sticks[j] > part_sticks[a]:
@@ -257,6 +262,7 @@ def partial_slips(state, on, off, width):
                     run_off[i, counts[i]] = j
                     counts[i] += 1
                 began[i] = -1
+                open_runs -= 1
     anywhere = np.zeros(n, np.bool_)
     if width > 1:                                    # each point's slips at the resolution, then their union
         for i in range(points):
