@@ -195,6 +195,22 @@ def test_chunk_files_are_the_bytes_zarr_writes(tmp_path):
             assert ours[name] == zarrs[name], name
 
 
+def test_chunk_files_only_for_the_layout_they_write(tmp_path):
+    """sweep/chunks.py writes the layout of a store's arrays (a local store, default chunk keys,
+    bytes then zstd) and nothing else: an uncompressed array, one with other chunk keys and one
+    in memory are left to Zarr's own writes."""
+    from bowedstring.sweep.chunks import ChunkFiles
+
+    def array(name, store=None, **options):
+        return zarr.create_array(store=store or tmp_path / name, shape=(4, 8), chunks=(1, 8), dtype="float32",
+                                 **options)
+
+    assert ChunkFiles.of(array("default.zarr")) is not None
+    assert ChunkFiles.of(array("raw.zarr", compressors=None)) is None
+    assert ChunkFiles.of(array("dotted.zarr", chunk_key_encoding={"name": "default", "separator": "."})) is None
+    assert ChunkFiles.of(array("memory", store=zarr.storage.MemoryStore())) is None
+
+
 def test_rerun_of_a_finished_sweep_computes_nothing(reference, tmp_path):
     path, ds = reference
     report = run_sweep(small_sweep(), path, workers=1)
