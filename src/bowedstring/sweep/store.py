@@ -17,10 +17,9 @@ What a reader may rely on (docs/reliability.md):
   store locked;
 * a cell marked done has its data: each chunk is written to a temporary file and renamed into
   place (chunks.py; Zarr 3's local store does the same for the metadata), so every chunk is old
-  or new, never torn; ``Writer.write`` stores
-  a batch's figures, then its waveforms, then its done flags, and the lock rules out a second
-  writer of the same chunks (the writer keeps the one-chunk arrays in memory and writes them
-  whole), so ``done`` never runs ahead of the data;
+  or new, never torn; ``Writer.write`` stores a batch's figures, then its waveforms, then its
+  done flags, and the lock rules out a second writer of the same chunks (the writer keeps the
+  one-chunk arrays in memory and writes them whole), so ``done`` never runs ahead of the data;
 * damage is found, not believed: ``verify`` reads every chunk; a done cell whose figures,
   waveform or maps are missing or unreadable counts as not done; ``session`` repairs before resuming, so
   those cells are recomputed; ``load`` refuses a damaged store with what to run.
