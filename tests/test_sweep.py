@@ -211,6 +211,80 @@ def test_chunk_files_only_for_the_layout_they_write(tmp_path):
     assert ChunkFiles.of(array("memory", store=zarr.storage.MemoryStore())) is None
 
 
+CHUNK_KINDS = [("float32", np.nan, False), ("float32", 0.0, True), ("float64", 1.5, False), ("int8", -1, False),
+               ("int8", 0, True), ("bool", False, False), ("float16", 0.0, False)]
+
+
+@pytest.mark.parametrize("dtype, fill, checksum", CHUNK_KINDS)
+def test_chunk_files_equal_zarrs_for_every_kind_of_chunk(tmp_path, dtype, fill, checksum):
+    """ChunkFiles.write against Zarr's own writes, byte for byte, for each type and fill value the
+    store uses (and zstd's checksum on or off): a chunk of random values given in another type
+    (cast to the array's, as Zarr casts), a chunk rewritten with other values, a chunk all fill
+    (no file, a file there before removed), and for a zero fill a chunk of -0.0 (kept: Zarr
+    compares the bits), each in a fresh array whose chunk folders do not exist yet. (Left alone by
+    these tests, as equivalent: the first open's and the folder's variants, reached only when the
+    folder is missing, and the fill's type, already the array's.)"""
+    from zarr.codecs import BytesCodec, ZstdCodec
+
+    from bowedstring.sweep.chunks import ChunkFiles
+
+    rng = np.random.default_rng(3)
+    n = 512                                             # a record long enough that zstd's level shows in its bytes
+    given = np.round(np.cumsum(rng.normal(size=(3, 1, n)), axis=2) * 4.0) / 4.0     # float64: cast on the way in
+    batches = [((0, 0), given[0]), ((1, 0), given[1]), ((0, 0), given[2]),
+               ((1, 0), np.full((1, n), fill)), ((2, 0), np.full((1, n), fill))]
+    if np.dtype(dtype).kind == "f" and fill == 0.0:
+        batches.append(((2, 0), np.full((1, n), -0.0)))
+    roots = []
+    for ours in (True, False):
+        root = tmp_path / f"{dtype}-{ours}.zarr"
+        array = zarr.create_array(store=root, shape=(3, n), chunks=(1, n), dtype=dtype, fill_value=fill,
+                                  serializer=BytesCodec(), compressors=ZstdCodec(level=9, checksum=checksum))
+        files = ChunkFiles.of(array)
+        assert files is not None
+        for (i, j), data in batches:
+            if ours:
+                files.write((i, j), data)
+            else:
+                array[i:i + 1, n * j:n * (j + 1)] = data.astype(dtype)
+        roots.append(_files(root))
+    assert roots[0] == roots[1]
+    assert any(name.endswith("c/2/0") for name in roots[0]) == (np.dtype(dtype).kind == "f" and fill == 0.0)
+
+
+def test_chunk_files_refuse_a_wrong_shape_and_leave_the_last_chunk_when_a_write_fails(tmp_path, monkeypatch):
+    """A chunk of the wrong shape is refused with the chunk, the array and both shapes named; a write
+    that fails (the rename into place refused) leaves the chunk written before and no temporary file."""
+    from bowedstring.sweep import chunks
+
+    root = tmp_path / "a.zarr"
+    files = chunks.ChunkFiles.of(zarr.create_array(store=root, shape=(2, 4), chunks=(1, 4), dtype="float64"))
+    with pytest.raises(ValueError, match=r"chunk \(1, 0\) of .*a\.zarr: shape \(1, 3\), not \(1, 4\)"):
+        files.write((1, 0), np.zeros((1, 3)))
+    files.write((1, 0), np.arange(4.0).reshape(1, 4))
+    before = _files(root)
+
+    def refused(src, dst):
+        raise OSError(28, "No space left on device")
+
+    monkeypatch.setattr(chunks.os, "replace", refused)
+    with pytest.raises(OSError, match="No space"):
+        files.write((1, 0), np.ones((1, 4)))
+    assert _files(root) == before
+    np.testing.assert_array_equal(zarr.open_array(root, mode="r")[1], np.arange(4.0))
+
+
+def test_chunk_files_not_for_a_big_endian_array(tmp_path):
+    """The files are written little-endian: an array whose bytes codec is big-endian goes through Zarr."""
+    from zarr.codecs import BytesCodec
+
+    from bowedstring.sweep.chunks import ChunkFiles
+
+    array = zarr.create_array(store=tmp_path / "big.zarr", shape=(2, 4), chunks=(1, 4), dtype="float64",
+                              serializer=BytesCodec(endian="big"))
+    assert ChunkFiles.of(array) is None
+
+
 def test_rerun_of_a_finished_sweep_computes_nothing(reference, tmp_path):
     path, ds = reference
     report = run_sweep(small_sweep(), path, workers=1)

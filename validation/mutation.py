@@ -94,6 +94,9 @@ GROUPS = {
                                    "tests/test_api.py::test_sweep_export_csv", "tests/test_api.py::test_store_opens_in_xarray_without_warning",
                                    "-k", "(resume or store or refused or interrupted or rerun or chunks or maps or corrupt "
                                    "or finishing or export or damaged) and not killed_sweep"]),
+    # the chunk files the store's writer writes: byte for byte against Zarr's own, and read back by the store
+    "chunks": (["sweep/chunks.py"], ["tests/test_sweep.py", *(f"tests/test_reliability.py::{t}" for t in STORE_DAMAGE),
+                                     "-k", "chunk or resume or damaged or corrupt or maps"]),
     # (with the moving bow's tests: the Helmholtz step of a slow beta sweep pins Travel's delays)
     "plan": (["plan.py"], [REF, "tests/test_physics.py", "tests/test_numerics.py", *BAD_INPUT, *SLOW_RESUME,
                            "tests/test_moving_bow.py::test_a_slow_sweep_keeps_the_helmholtz_step_of_beta",
