@@ -84,19 +84,26 @@ def cpu_best(fn, repeats):
     return best
 
 
-def measure(label, hairs, force, duration, repeats):
-    """One cell's figures (module docstring)."""
-    plan = build_plan(**SETTING, hairs=hairs, force=force, duration=duration)
+def recorded_run(plan, repeats):
+    """(state, outputs, kernel CPU s) of the numba engine on ``plan``: the state after one run with
+    every output recorded in double precision (the replays' inputs), and the whole kernel's
+    CPU time, best of ``repeats`` runs with the plan's own outputs."""
     engine = get_engine("numba")
     engine.advance(engine.start(plan), plan, empty_outputs(plan))      # compiles or loads
     outputs = {k: v.astype(np.float64) if v.dtype == np.float32 else v for k, v in empty_outputs(plan).items()}
     state = engine.start(plan)
-    engine.advance(state, plan, outputs)             # in double precision, for the replay's inputs
+    engine.advance(state, plan, outputs)
 
     def whole():
         engine.advance(engine.start(plan), plan, empty_outputs(plan))
 
-    kernel_s = cpu_best(whole, repeats)
+    return state, outputs, cpu_best(whole, repeats)
+
+
+def measure(label, hairs, force, duration, repeats):
+    """One cell's figures (module docstring)."""
+    plan = build_plan(**SETTING, hairs=hairs, force=force, duration=duration)
+    state, outputs, kernel_s = recorded_run(plan, repeats)
     ki = state.inputs
     y, y_t = float(ki.adm.sum()), float(ki.adm[1]) if ki.adm.size > 1 else 0.0
     v_bow = ki.v_bow[:, None]
@@ -133,11 +140,15 @@ def main() -> None:
     parser.add_argument("--repeats", type=int, default=5)
     parser.add_argument("--duration", type=float, default=0.5, help="simulated s per cell")
     args = parser.parse_args()
-    rows = [measure(*cell, args.duration, args.repeats) for cell in CELLS]
+    print_table([measure(*cell, args.duration, args.repeats) for cell in CELLS])
+
+
+def print_table(rows, number="{:.1f}"):
+    """``rows`` (dicts with the same keys) as a Markdown table, floats formatted by ``number``."""
     keys = list(rows[0])
     print("| " + " | ".join(keys) + " |\n|" + "---|" * len(keys))
     for row in rows:
-        print("| " + " | ".join(f"{v:.1f}" if isinstance(v, float) else str(v) for v in row.values()) + " |")
+        print("| " + " | ".join(number.format(v) if isinstance(v, float) else str(v) for v in row.values()) + " |")
 
 
 if __name__ == "__main__":

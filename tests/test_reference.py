@@ -47,6 +47,10 @@ CASES = {
                                                          rosin="rod", duration=0.012),
     "point, enhanced thermal, three-root hysteresis": dict(hairs=1, force=2.0, friction="enhanced-thermal",
                                                            duration=0.02),
+    # every contact slips every step: the heat balance's wash-out (the kernel's Taylor series,
+    # friction_thermal.washout_factor) and implicit solve on every point against the reference's exp
+    "6 hairs, enhanced thermal, slipping throughout": dict(hairs=6, force=0.002, friction="enhanced-thermal",
+                                                           duration=0.01),
 }
 
 

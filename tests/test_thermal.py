@@ -1,6 +1,8 @@
 """Thermal friction (docs/friction-thermal.md): the diffusion memory, the calibration against the
 steady friction curves, and the seed's case (Euphonics 9.7, Figs. 11-13) in the full simulator."""
 
+import math
+
 import numpy as np
 import pytest
 from signals import cents, flyback_times
@@ -8,7 +10,7 @@ from signals import cents, flyback_times
 import bowedstring as bs
 from bowedstring.engines import get_engine
 from bowedstring.engines.numba.friction_rate import TABLE_ERROR, curve_mu, curve_params, curve_table
-from bowedstring.engines.numba.friction_thermal import MODES, pack
+from bowedstring.engines.numba.friction_thermal import MODES, SERIES_LIMIT, pack, washout_factor
 from bowedstring.friction.thermal import Contact, diffusion_modes, enhanced_thermal, mode_steps, thermal
 from bowedstring.plan import empty_outputs
 from bowedstring.run import build_plan
@@ -54,6 +56,17 @@ def test_modes_that_decay_below_rounding_hold_no_state(law):
         engine.advance(state, plan, outputs)
         forces.append(outputs["bridge_force"])
     assert np.abs(forces[0] - forces[1]).max() <= 1e-12 * np.abs(forces[1]).max()
+
+
+def test_washout_factor_is_exp_to_rounding():
+    """The kernel's one-step wash-out exp(-x) (a Taylor series below SERIES_LIMIT) against the
+    library's exp, on both sides of the limit and down to 0: within two units in the last place."""
+    x = np.concatenate([[0.0, 1e-300, SERIES_LIMIT], np.geomspace(1e-12, 3 * SERIES_LIMIT, 5000),
+                        np.nextafter(SERIES_LIMIT, 0.0) - np.arange(50) * 1e-17])
+    got = np.array([washout_factor(v) for v in x])
+    want = np.array([math.exp(-v) for v in x])
+    assert np.abs(got - want).max() <= np.spacing(1.0)            # 2 ulp of values just below 1
+    assert washout_factor(0.0) == 1.0
 
 
 @pytest.mark.parametrize("rosin", ["bow", "rod"])

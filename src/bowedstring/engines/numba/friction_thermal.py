@@ -133,6 +133,21 @@ def implicit_temperature(table, inv_step, dn, r, p, guess):
     return _interval_root(table, inv_step, dn, r, p, k)
 
 
+SERIES_LIMIT = 0.01      # washout_factor's Taylor series below this argument: its first term left out, x^7 / 7!, < 2e-18
+
+
+@njit(cache=True, fastmath=True, error_model='numpy', _nrt=False, inline='always')
+def washout_factor(x):
+    """exp(-x) for x >= 0: by its Taylor series to x^6 where x < SERIES_LIMIT, else by exp. The
+    wash-out of one step, x = |dv| dt / l, is below the limit for |dv| < 0.01 l / dt (2.7 m/s on
+    the 6-hair cello D's step of 9.9 us); there the series is within rounding of exp (the term
+    left out is below 2e-18) and cheaper than the library's exp (tests/test_thermal.py;
+    benchmarks/RESULTS.md, "Session 10: the enhanced-thermal kernel")."""
+    if x < SERIES_LIMIT:
+        return 1.0 - x * (1.0 - x * (1.0 / 2 - x * (1.0 / 6 - x * (1.0 / 24 - x * (1.0 / 120 - x * (1.0 / 720))))))
+    return np.exp(-x)
+
+
 @njit(cache=True, fastmath=True, error_model='numpy', _nrt=False, inline='always')
 def _advance_modes(modes, fstate, i, flux, washout):
     """Advance contact i's diffusion modes by one step under the heat flux ``flux`` [W/m^2] and
@@ -152,7 +167,7 @@ def heat_steps(thermal, table, modes, fstate):
     heat capacity C with conveyor loss rho c delta |dv| / (pi a), over a substrate whose
     1 / sqrt(pi t) memory is a sum of exponential modes fstate[i, MODES:], each integrated
     exactly over the step (decay modes[DECAY], gain modes[BETA]) and then washed out of the
-    contact by exp(-|dv| dt / l) (first-order splitting). Per contact, fstate[i, SLIP] is |dv|
+    contact by exp(-|dv| dt / l) (washout_factor; first-order splitting). Per contact, fstate[i, SLIP] is |dv|
     [m/s] and fstate[i, POWER] the P [W/m^2] such that the heat flux is P m(T) (zero when |dv|
     is). Implicit in the heat source, so stable at any slip speed. A sticking contact (no
     wash-out, no source) takes no division, and its modes no wash-out factor (exactly 1). Each
@@ -166,7 +181,7 @@ def heat_steps(thermal, table, modes, fstate):
             washout, g = 1.0, thermal[G_STICK]
             t = max((heat + stored * g) * thermal[INV_STICK], 0.0)
         else:
-            washout = np.exp(-speed * thermal[INV_L] * thermal[DT])
+            washout = washout_factor(speed * thermal[INV_L] * thermal[DT])
             stored *= washout
             g = thermal[G_STICK] / washout
             dn = thermal[C_DT] + thermal[CONVEY] * speed + g

@@ -1,0 +1,112 @@
+"""Where a thermal law's kernel step goes: the whole step, the coupled friction solve, the heat steps.
+
+    PYTHONPATH=src python3 benchmarks/thermal_cost.py [--repeats 5] [--duration 0.5] [--friction enhanced-thermal]
+
+For each cell (CELLS: cello D, beta 0.1, 6 hairs at 2 mN (every contact slips), 0.3 N
+(Helmholtz motion) and 2 N (raucous); Helmholtz start) it runs the numba engine once with every
+output recorded in double precision and prints, in CPU ns of this thread per step (best of
+``repeats``):
+
+* ``kernel``: the whole compiled loop;
+* ``solve``: the coupled friction solve alone (the tree's own ``solve_contacts``), replayed on
+  every step's contact inputs rebuilt from the recorded outputs as slip_cost.py does, the loads
+  at the recorded temperatures (kappa F m(T), m the law's table);
+* ``heat``: the law's heat steps alone (its ``settle`` for each point with the step's recorded
+  force, state and sliding speed, then its ``end_step``), replayed over every step from a cold
+  start; ``heat, no source``: the same with every force zero (no heat source, so no implicit
+  temperature solve: heat - this is that solve's cost); ``heat, sticking``: every point sticking
+  (the diffusion modes' update without the wash-out, the implicit solve or the conveyor loss);
+* ``rest``: kernel - solve - heat (the reflection kernels' dot products, the gap taps, the ring
+  buffers, the loads and the records);
+* ``replay error``: the largest |T| difference [K] between the heat replay and the recorded
+  temperatures (shows that the replay follows the kernel's own heat balance).
+
+The replays call the tree's own compiled functions, so the script measures whichever tree
+PYTHONPATH points at. Results: RESULTS.md, "Session 10: the enhanced-thermal kernel".
+"""
+
+from __future__ import annotations
+
+import argparse
+from functools import partial
+
+import numpy as np
+from numba import njit
+from slip_cost import cpu_best, kernel_module, make_replays, print_table, recorded_run
+
+from bowedstring.engines.numba.friction_thermal import INV_T_STEP, KAPPA
+from bowedstring.run import build_plan
+
+CELLS = (("6 hairs, 2 mN", 0.002), ("6 hairs, 0.3 N", 0.3), ("6 hairs, 2 N", 2.0))
+SETTING = {"string": "cello-D", "beta": 0.1, "hairs": 6}
+
+
+def make_heat_replay(module):
+    """A compiled replay of the law's heat steps on recorded results (module docstring)."""
+    settle, end_step, probe = module.settle, module.end_step, module.probe
+
+    @njit(cache=False, error_model='numpy')
+    def replay(params, forces, states, speeds, normals, loads, fstate, temps):
+        for n in range(forces.shape[0]):
+            for i in range(forces.shape[1]):
+                temps[n, i] = probe(params, fstate, i)
+                settle(params, fstate, i, forces[n, i], states[n, i], speeds[n, i], normals[n, i], loads[n, i])
+            end_step(params, fstate)
+
+    return replay
+
+
+def measure(label, force, friction, duration, repeats):
+    """One cell's figures (module docstring)."""
+    plan = build_plan(**SETTING, friction=friction, force=force, duration=duration)
+    state, outputs, kernel_s = recorded_run(plan, repeats)
+
+    ki, params = state.inputs, state.params
+    y, y_t = float(ki.adm.sum()), float(ki.adm[1])
+    v_bow = ki.v_bow[:, None]
+    f, st, temp = outputs["friction_force"], outputs["state"].astype(np.int8), outputs["temperature"]
+    totals = f.sum(axis=1)
+    u = outputs["velocity"] - v_bow - y * f - y_t * totals[:, None]
+    normals = np.ascontiguousarray(ki.f_bow[:, None] * ki.share[None, :])
+    grid = np.arange(params.table.size) / params.thermal[INV_T_STEP]
+    loads = normals * params.thermal[KAPPA] * np.interp(temp, grid, params.table)     # kappa F m(T)
+    caps = loads * (1.0 if params.plastic else params.mu_s)
+    speeds = np.where(st != 0, np.abs(outputs["velocity"] - v_bow), 0.0)
+    module = kernel_module(state.law)
+    coupled, _ = make_replays(module)
+    steps = np.arange(2, st.shape[0])
+    solve = partial(coupled, params, y, y_t, steps, u, loads, caps, st, speeds, totals, st[0].copy(),
+                    np.zeros_like(state.waves.contacts))
+    solve()
+    replay = make_heat_replay(module)
+    temps = np.zeros_like(temp)
+
+    def heat(forces, states, chosen_speeds):
+        replay(params, forces, states, chosen_speeds, normals, loads, np.zeros_like(state.fstate), temps)
+
+    heat(f, st, speeds)
+    error = float(np.abs(temps - temp).max())
+    still = np.zeros_like(st)
+    n = plan.n_steps
+    row = {"cell": label, "kernel": 1e9 * kernel_s / n,
+           "solve": 1e9 * cpu_best(solve, repeats) / steps.size,
+           "heat": 1e9 * cpu_best(partial(heat, f, st, speeds), repeats) / n,
+           "heat, no source": 1e9 * cpu_best(partial(heat, np.zeros_like(f), st, speeds), repeats) / n,
+           "heat, sticking": 1e9 * cpu_best(partial(heat, f, still, np.zeros_like(speeds)), repeats) / n}
+    row["rest"] = row["kernel"] - row["solve"] - row["heat"]
+    row["slipping share"] = float((st != 0).mean())
+    row["replay error [K]"] = error
+    return row
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--repeats", type=int, default=5)
+    parser.add_argument("--duration", type=float, default=0.5, help="simulated s per cell")
+    parser.add_argument("--friction", default="enhanced-thermal", help="a thermal law")
+    args = parser.parse_args()
+    print_table([measure(*cell, args.friction, args.duration, args.repeats) for cell in CELLS], "{:.3g}")
+
+
+if __name__ == "__main__":
+    main()
