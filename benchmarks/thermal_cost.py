@@ -1,6 +1,7 @@
 """Where a thermal law's kernel step goes: the whole step, the coupled friction solve, the heat steps.
 
     PYTHONPATH=src python3 benchmarks/thermal_cost.py [--repeats 5] [--duration 0.5] [--friction enhanced-thermal]
+    PYTHONPATH=src python3 benchmarks/thermal_cost.py --kernel-only       # the first column alone, quicker
 
 For each cell (CELLS: cello D, beta 0.1, 6 hairs at 2 mN (every contact slips), 0.3 N
 (Helmholtz motion) and 2 N (raucous); Helmholtz start) it runs the numba engine once with every
@@ -56,10 +57,12 @@ def make_heat_replay(module):
     return replay
 
 
-def measure(label, force, friction, duration, repeats):
-    """One cell's figures (module docstring)."""
+def measure(label, force, friction, duration, repeats, kernel_only=False):
+    """One cell's figures (module docstring); ``kernel_only``: the whole kernel's alone."""
     plan = build_plan(**SETTING, friction=friction, force=force, duration=duration)
     state, outputs, kernel_s = recorded_run(plan, repeats)
+    if kernel_only:
+        return {"cell": label, "kernel": 1e9 * kernel_s / plan.n_steps}
 
     ki, params = state.inputs, state.params
     y, y_t = float(ki.adm.sum()), float(ki.adm[1])
@@ -104,8 +107,10 @@ def main() -> None:
     parser.add_argument("--repeats", type=int, default=5)
     parser.add_argument("--duration", type=float, default=0.5, help="simulated s per cell")
     parser.add_argument("--friction", default="enhanced-thermal", help="a thermal law")
+    parser.add_argument("--kernel-only", action="store_true", help="the whole kernel's time alone")
     args = parser.parse_args()
-    print_table([measure(*cell, args.friction, args.duration, args.repeats) for cell in CELLS], "{:.3g}")
+    print_table([measure(*cell, args.friction, args.duration, args.repeats, args.kernel_only) for cell in CELLS],
+                "{:.3g}")
 
 
 if __name__ == "__main__":
