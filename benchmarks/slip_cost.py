@@ -1,15 +1,15 @@
 """Cost of the kernel's friction solve on sticking and on slipping steps, per contact point.
 
-    PYTHONPATH=src python3 benchmarks/slip_cost.py [--repeats 5] [--duration 0.5]
+    PYTHONPATH=src python3 benchmarks/slip_cost.py [--repeats 5] [--duration 0.5] [--friction friction-curve]
 
-For each cell (CELLS: the friction curve at beta 0.1, 6 hairs at 2 mN, 0.3 N and 2 N, and the
-point bow at 0.3 N; Helmholtz start) it runs the numba engine once with every output recorded
-and prints:
+For each cell (CELLS: cello D at beta 0.1, 6 hairs at 2 mN, 0.3 N and 2 N, and the point bow at
+0.3 N; Helmholtz start; the friction curve unless ``--friction`` names another law) it runs the
+numba engine once with every output recorded and prints:
 
 * the whole kernel's CPU time per step [ns] (thread time, best of ``repeats``);
 * the friction solve alone, replayed on the contact inputs of every step rebuilt from the
-  outputs of a run recorded in double precision (u_i = v_i - v_bow - y f_i - y_t S, the loads,
-  the states and the sliding speeds of the step before, the last two steps' S), split into
+  outputs of a run recorded in double precision (u_i = v_i - v_bow - y f_i - y_t S, the loads
+  (for a thermal law kappa F m(T) at the recorded temperatures), the states and the sliding speeds of the step before, the last two steps' S), split into
   the steps where every point sticks before and after ("sticking") and the others
   ("slipping"): CPU ns per step and per contact point, best of ``repeats``, and how many steps
   of each kind.
@@ -32,13 +32,14 @@ import numpy as np
 from numba import njit
 
 from bowedstring.engines import get_engine
+from bowedstring.engines.numba.friction_thermal import INV_T_STEP, KAPPA, TEMPERATURE
 from bowedstring.engines.numba.specialise import kernel_for
 from bowedstring.plan import empty_outputs
 from bowedstring.run import build_plan
 
 CELLS = (("6 hairs, 2 mN", 6, 0.002), ("6 hairs, 0.3 N", 6, 0.3), ("6 hairs, 2 N", 6, 2.0),
          ("point bow, 0.3 N", 1, 0.3))
-SETTING = {"string": "cello-D", "friction": "friction-curve", "beta": 0.1}
+SETTING = {"string": "cello-D", "beta": 0.1}
 
 
 def kernel_module(law):
@@ -64,11 +65,13 @@ def make_replays(module):
         return acc
 
     @njit(cache=False, error_model='numpy')
-    def single(params, y, steps, u, loads, before, fstate):
+    def single(params, y, steps, u, normals, before, fstate, temperature):
         acc = 0.0
         for n in steps:
             for i in range(u.shape[1]):
-                acc += contact(params, u[n, i], y, loads[n, i], before[n - 1, i], fstate, i)[0]
+                if temperature.shape[0] > 0:                # a thermal law: the step's own temperature
+                    fstate[i, TEMPERATURE] = temperature[n, i]
+                acc += contact(params, u[n, i], y, normals[n, i], before[n - 1, i], fstate, i)[0]
         return acc
 
     return coupled, single
@@ -100,21 +103,34 @@ def recorded_run(plan, repeats):
     return state, outputs, cpu_best(whole, repeats)
 
 
-def measure(label, hairs, force, duration, repeats):
-    """One cell's figures (module docstring)."""
-    plan = build_plan(**SETTING, hairs=hairs, force=force, duration=duration)
-    state, outputs, kernel_s = recorded_run(plan, repeats)
-    ki = state.inputs
+def contact_inputs(state, outputs, coupled_bow):
+    """Every step's contact inputs rebuilt from a recorded run (module docstring): a dict of the
+    admittances y, y_t, and per step (and point) u, the normal forces, the loads and sticking
+    limits, the friction forces, the states, the sliding speeds and the sums S of the forces."""
+    ki, params = state.inputs, state.params
     y, y_t = float(ki.adm.sum()), float(ki.adm[1]) if ki.adm.size > 1 else 0.0
     v_bow = ki.v_bow[:, None]
-    f = outputs["friction_force"]
-    st = outputs["state"].astype(np.int8)
+    f, st = outputs["friction_force"], outputs["state"].astype(np.int8)
     totals = f.sum(axis=1)
+    normals = np.ascontiguousarray(ki.f_bow[:, None] * ki.share[None, :])
+    loads, at_rest = normals, params.mu_s
+    if outputs["temperature"].size:                 # a thermal law: kappa F m(T), sticking to h(0) or 1 times that
+        grid = np.arange(params.table.size) / params.thermal[INV_T_STEP]
+        loads = normals * params.thermal[KAPPA] * np.interp(outputs["temperature"], grid, params.table)
+        at_rest = 1.0 if params.plastic else params.mu_s
+    return {"y": y, "y_t": y_t, "u": outputs["velocity"] - v_bow - y * f - (y_t * totals[:, None] if coupled_bow else 0.0),
+            "normals": normals, "loads": loads, "caps": loads * at_rest, "forces": f, "states": st,
+            "speeds": np.where(st != 0, np.abs(outputs["velocity"] - v_bow), 0.0), "totals": totals}
+
+
+def measure(label, hairs, force, friction, duration, repeats):
+    """One cell's figures (module docstring)."""
+    plan = build_plan(**SETTING, friction=friction, hairs=hairs, force=force, duration=duration)
+    state, outputs, kernel_s = recorded_run(plan, repeats)
+    ki = state.inputs
     coupled_bow = hairs > 1 and ki.adm.size > len(ki.gap_lag)
-    u = outputs["velocity"] - v_bow - y * f - (y_t * totals[:, None] if coupled_bow else 0.0)
-    loads = np.ascontiguousarray(ki.f_bow[:, None] * ki.share[None, :])
-    caps = loads * state.params.mu_s
-    speeds = np.where(st != 0, np.abs(outputs["velocity"] - v_bow), 0.0)
+    c = contact_inputs(state, outputs, coupled_bow)
+    y, y_t, st = c["y"], c["y_t"], c["states"]
     sticking = (st[2:] == 0).all(axis=1) & (st[1:-1] == 0).all(axis=1)
     steps = np.arange(2, st.shape[0])
     groups = {"sticking": steps[sticking], "slipping": steps[~sticking]}
@@ -125,10 +141,11 @@ def measure(label, hairs, force, duration, repeats):
             row[f"{name} steps"], row[f"{name} ns/contact"] = 0, float("nan")
             continue
         if coupled_bow:
-            call = partial(coupled, state.params, y, y_t, chosen, u, loads, caps, st, speeds, totals, st[0].copy(),
-                           np.zeros_like(state.waves.contacts))
+            call = partial(coupled, state.params, y, y_t, chosen, c["u"], c["loads"], c["caps"], st, c["speeds"],
+                           c["totals"], st[0].copy(), np.zeros_like(state.waves.contacts))
         else:
-            call = partial(single, state.params, y, chosen, u, loads, st, state.fstate)
+            call = partial(single, state.params, y, chosen, c["u"], c["normals"], st, state.fstate,
+                           outputs["temperature"])
         call()
         row[f"{name} steps"] = int(chosen.size)
         row[f"{name} ns/contact"] = 1e9 * cpu_best(call, repeats) / chosen.size / hairs
@@ -139,8 +156,9 @@ def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--repeats", type=int, default=5)
     parser.add_argument("--duration", type=float, default=0.5, help="simulated s per cell")
+    parser.add_argument("--friction", default="friction-curve", help="the friction law")
     args = parser.parse_args()
-    print_table([measure(*cell, args.duration, args.repeats) for cell in CELLS])
+    print_table([measure(*cell, args.friction, args.duration, args.repeats) for cell in CELLS])
 
 
 def print_table(rows, number="{:.1f}"):

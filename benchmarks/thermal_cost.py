@@ -10,8 +10,9 @@ output recorded in double precision and prints, in CPU ns of this thread per ste
 
 * ``kernel``: the whole compiled loop;
 * ``solve``: the coupled friction solve alone (the tree's own ``solve_contacts``), replayed on
-  every step's contact inputs rebuilt from the recorded outputs as slip_cost.py does, the loads
-  at the recorded temperatures (kappa F m(T), m the law's table);
+  every step's contact inputs rebuilt from the recorded outputs (slip_cost.contact_inputs: the
+  loads at the recorded temperatures, kappa F m(T), m the law's table); slip_cost.py
+  ``--friction enhanced-thermal`` splits it into sticking and slipping steps;
 * ``heat``: the law's heat steps alone (its ``settle`` for each point with the step's recorded
   force, state and sliding speed, then its ``end_step``), replayed over every step from a cold
   start; ``heat, no source``: the same with every force zero (no heat source, so no implicit
@@ -33,9 +34,8 @@ from functools import partial
 
 import numpy as np
 from numba import njit
-from slip_cost import cpu_best, kernel_module, make_replays, print_table, recorded_run
+from slip_cost import contact_inputs, cpu_best, kernel_module, make_replays, print_table, recorded_run
 
-from bowedstring.engines.numba.friction_thermal import INV_T_STEP, KAPPA
 from bowedstring.run import build_plan
 
 CELLS = (("6 hairs, 2 mN", 0.002), ("6 hairs, 0.3 N", 0.3), ("6 hairs, 2 N", 2.0))
@@ -64,22 +64,15 @@ def measure(label, force, friction, duration, repeats, kernel_only=False):
     if kernel_only:
         return {"cell": label, "kernel": 1e9 * kernel_s / plan.n_steps}
 
-    ki, params = state.inputs, state.params
-    y, y_t = float(ki.adm.sum()), float(ki.adm[1])
-    v_bow = ki.v_bow[:, None]
-    f, st, temp = outputs["friction_force"], outputs["state"].astype(np.int8), outputs["temperature"]
-    totals = f.sum(axis=1)
-    u = outputs["velocity"] - v_bow - y * f - y_t * totals[:, None]
-    normals = np.ascontiguousarray(ki.f_bow[:, None] * ki.share[None, :])
-    grid = np.arange(params.table.size) / params.thermal[INV_T_STEP]
-    loads = normals * params.thermal[KAPPA] * np.interp(temp, grid, params.table)     # kappa F m(T)
-    caps = loads * (1.0 if params.plastic else params.mu_s)
-    speeds = np.where(st != 0, np.abs(outputs["velocity"] - v_bow), 0.0)
+    params = state.params
+    c = contact_inputs(state, outputs, True)
+    f, st, normals, loads, speeds = c["forces"], c["states"], c["normals"], c["loads"], c["speeds"]
+    temp = outputs["temperature"]
     module = kernel_module(state.law)
     coupled, _ = make_replays(module)
     steps = np.arange(2, st.shape[0])
-    solve = partial(coupled, params, y, y_t, steps, u, loads, caps, st, speeds, totals, st[0].copy(),
-                    np.zeros_like(state.waves.contacts))
+    solve = partial(coupled, params, c["y"], c["y_t"], steps, c["u"], loads, c["caps"], st, speeds, c["totals"],
+                    st[0].copy(), np.zeros_like(state.waves.contacts))
     solve()
     replay = make_heat_replay(module)
     temps = np.zeros_like(temp)
