@@ -19,7 +19,8 @@ output recorded in double precision and prints, in CPU ns of this thread per ste
   temperature solve: heat - this is that solve's cost); ``heat, sticking``: every point sticking
   (the diffusion modes' update without the wash-out, the implicit solve or the conveyor loss);
 * ``rest``: kernel - solve - heat (the reflection kernels' dot products, the gap taps, the ring
-  buffers, the loads and the records);
+  buffers, the loads and the records; negative where the parts overlap in the kernel more than
+  in the replays, as where every contact slips);
 * ``replay error``: the largest |T| difference [K] between the heat replay and the recorded
   temperatures (shows that the replay follows the kernel's own heat balance).
 

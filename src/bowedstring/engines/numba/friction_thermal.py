@@ -133,7 +133,7 @@ def implicit_temperature(table, inv_step, dn, r, p, guess):
     return _interval_root(table, inv_step, dn, r, p, k)
 
 
-SERIES_LIMIT = 0.01      # washout_factor's Taylor series below this argument: its first term left out, x^7 / 7!, < 2e-18
+SERIES_LIMIT = 0.01      # washout_factor's series below this argument (the term left out, x^7 / 7!, < 2e-18)
 
 
 @njit(cache=True, fastmath=True, error_model='numpy', _nrt=False, inline='always')
@@ -167,12 +167,13 @@ def heat_steps(thermal, table, modes, fstate):
     heat capacity C with conveyor loss rho c delta |dv| / (pi a), over a substrate whose
     1 / sqrt(pi t) memory is a sum of exponential modes fstate[i, MODES:], each integrated
     exactly over the step (decay modes[DECAY], gain modes[BETA]) and then washed out of the
-    contact by exp(-|dv| dt / l) (washout_factor; first-order splitting). Per contact, fstate[i, SLIP] is |dv|
-    [m/s] and fstate[i, POWER] the P [W/m^2] such that the heat flux is P m(T) (zero when |dv|
-    is). Implicit in the heat source, so stable at any slip speed. A sticking contact (no
-    wash-out, no source) takes no division, and its modes no wash-out factor (exactly 1). Each
-    mode update also sums the next step's fstate[i, STORED] = sum_j decay_j s_j, so one pass
-    over the modes per step. One call for all contacts, so that their updates overlap."""
+    contact by exp(-|dv| dt / l) (washout_factor; first-order splitting). Per contact,
+    fstate[i, SLIP] is |dv| [m/s] and fstate[i, POWER] the P [W/m^2] such that the heat flux is
+    P m(T) (zero when |dv| is). Implicit in the heat source, so stable at any slip speed. A
+    sticking contact (no wash-out, no source) takes no division, and its modes no wash-out
+    factor (exactly 1). Each mode update also sums the next step's fstate[i, STORED] =
+    sum_j decay_j s_j, so one pass over the modes per step. One call for all contacts, so that
+    their updates overlap."""
     for i in range(fstate.shape[0]):
         speed, power = fstate[i, SLIP], fstate[i, POWER]
         stored = fstate[i, STORED]
