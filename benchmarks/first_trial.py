@@ -25,9 +25,8 @@ from __future__ import annotations
 import argparse
 
 import numpy as np
+from slip_cost import contact_inputs, recorded_outputs
 
-from bowedstring.engines import get_engine
-from bowedstring.plan import empty_outputs
 from bowedstring.run import build_plan
 
 FORCES = (0.002, 0.02, 0.3, 2.0)           # N
@@ -35,25 +34,12 @@ SETTING = {"string": "cello-D", "friction": "friction-curve", "beta": 0.1, "hair
 SKIP = 2000                                 # steps left out at the start
 
 
-def record(force: float, duration: float):
-    """(plan, kernel inputs, outputs in double precision) of one run of the numba engine."""
-    plan = build_plan(**SETTING, force=force, duration=duration)
-    engine = get_engine("numba")
-    outputs = {k: v.astype(np.float64) if v.dtype == np.float32 else v for k, v in empty_outputs(plan).items()}
-    state = engine.start(plan)
-    engine.advance(state, plan, outputs)
-    return plan, state.inputs, outputs
-
-
 def errors(force: float, duration: float) -> dict:
     """Each predictor's relative errors over the steps that keep their branches."""
-    plan, ki, out = record(force, duration)
-    y, y_t = float(ki.adm[0]), float(ki.adm[1])          # kernel._coupled_step's admittances
-    f, st = out["friction_force"], out["state"].astype(int)
-    total = f.sum(axis=1)
-    u = out["velocity"] - ki.v_bow[:, None] - y * f - y_t * total[:, None]
-    load = ki.f_bow[:, None] * ki.share[None, :]
-    slope = plan.friction.slope(np.abs(out["velocity"] - ki.v_bow[:, None]))
+    plan = build_plan(**SETTING, force=force, duration=duration)
+    c = contact_inputs(*recorded_outputs(plan), coupled_bow=True)
+    y, y_t, f, st, total, u, load = c["y"], c["y_t"], c["forces"], c["states"], c["totals"], c["u"], c["loads"]
+    slope = plan.friction.slope(c["speeds"])
     dfdu = np.where(st != 0, -load * slope / (1.0 + y * load * slope), -1.0 / y)
     at = u + y_t * total[:, None]
     size = np.abs(f).sum(axis=1) + np.abs(total)

@@ -87,20 +87,26 @@ def cpu_best(fn, repeats):
     return best
 
 
-def recorded_run(plan, repeats):
-    """(state, outputs, kernel CPU s) of the numba engine on ``plan``: the state after one run with
-    every output recorded in double precision (the replays' inputs), and the whole kernel's
-    CPU time, best of ``repeats`` runs with the plan's own outputs."""
+def recorded_outputs(plan):
+    """(state, outputs) of the numba engine on ``plan``: the state after one run with every output
+    recorded in double precision (the replays' inputs)."""
     engine = get_engine("numba")
-    engine.advance(engine.start(plan), plan, empty_outputs(plan))      # compiles or loads
     outputs = {k: v.astype(np.float64) if v.dtype == np.float32 else v for k, v in empty_outputs(plan).items()}
     state = engine.start(plan)
     engine.advance(state, plan, outputs)
+    return state, outputs
+
+
+def recorded_run(plan, repeats):
+    """(state, outputs, kernel CPU s) of the numba engine on ``plan``: ``recorded_outputs``, and
+    the whole kernel's CPU time, best of ``repeats`` runs with the plan's own outputs."""
+    engine = get_engine("numba")
+    engine.advance(engine.start(plan), plan, empty_outputs(plan))      # compiles or loads
 
     def whole():
         engine.advance(engine.start(plan), plan, empty_outputs(plan))
 
-    return state, outputs, cpu_best(whole, repeats)
+    return (*recorded_outputs(plan), cpu_best(whole, repeats))
 
 
 def contact_inputs(state, outputs, coupled_bow):

@@ -357,14 +357,13 @@ def _finger_too_short(beta: float, distance: float, minimum: float, room: float,
 
 
 def _torsion_too_short(sample_rate: float, loop: float, travel: float, reads: tuple, side: float,
-                       ratio: float) -> ParameterError:
+                       ratio: float, m: int) -> ParameterError:
     """The refusal of a sample rate at which the torsional finger side, ``side`` = loop -
     bridge - reads[0] - travel - reads[1] samples (``travel``: a moving bow's extra), is shorter
-    than m = reflection.minimum_delay(1). The bow's centre is nearer the bridge (beta < 0.5), so
+    than m = reflection.minimum_delay(1) samples. The bow's centre is nearer the bridge (beta < 0.5), so
     the side is short only where the bridge side is held at m: then every delay but m and the
     reads scales with the rate, and the side reaches m at ``sample_rate`` x (2 m + reads[0] +
     reads[1]) / (loop - travel); for a still bow 4 f0 c_t / c, a torsional loop of four steps."""
-    m = reflection.minimum_delay(1)
     least = sample_rate * (2 * m + sum(reads)) / (loop - travel)
     return ParameterError("sample_rate", sample_rate, f"gives the torsional waves (c_t = {ratio:g} c) a round trip "
                           f"2 L / c_t of {loop:.3g} steps, {side:.3g} of them between the bow and the finger, which "
@@ -460,7 +459,7 @@ def make_plan(string: String, bow: Bow, motion: Gesture, friction: FrictionModel
         travel_t = (tau_hi - tau_lo) / ratio                    # a moving bow's extra torsional round trip
         tau_ft = loop_t - tau_bt - reads_b - travel_t - reads_f
         if tau_ft < shortest:
-            raise _torsion_too_short(sample_rate, loop_t, travel_t, (reads_b, reads_f), tau_ft, ratio)
+            raise _torsion_too_short(sample_rate, loop_t, travel_t, (reads_b, reads_f), tau_ft, ratio, shortest)
         bridge.append(_torsional_kernel(loss_t * tau_bt / loop_t, tau_bt))
         finger.append(_torsional_kernel(loss_t * (1 - tau_bt / loop_t), tau_ft))
         impedances.append(string.torsion.impedance)             # no torsional gaps: solved within the step

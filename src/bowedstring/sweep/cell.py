@@ -12,11 +12,10 @@ rise [K] (float16).
 Outside the kernel a cell costs about 2 ms of CPU (benchmarks/analysis_cost.py: 1.5-1.6 ms for
 its plan and analysis and 0.4 ms for storing its waveform and maps, plus 1.6-2.1 ms per store of
 the figure arrays, which the cells of the last 2 s share; benchmarks/RESULTS.md, "Session 10:
-start-up and outside the kernel"): the analysis
-runs compiled (analysis/compiled.py, without the GIL), and the plans of cells that differ only
-in their force share everything but it (``cell_plan``): the reflection kernels, the contact
-points and the start are the same, so the plan is built once per beta (of a Schelleng sweep) and
-its force replaced.
+start-up and outside the kernel"): the analysis runs compiled (analysis/compiled.py, without the
+GIL), and the plans of cells that differ only in their force share everything but it
+(``cell_plan``): the reflection kernels, the contact points and the start are the same, so the
+plan is built once per beta (of a Schelleng sweep) and its force replaced.
 """
 
 from __future__ import annotations
