@@ -126,6 +126,33 @@ def test_cells_on_threads_equal_single_runs_bit_for_bit(tmp_path):
             np.testing.assert_array_equal(stored, np.asarray(alone[name], dtype=stored.dtype), err_msg=f"{name} {index}")
 
 
+def test_cells_on_threads_run_blas_on_one_thread_and_the_designs_are_unchanged():
+    """While local workers (threads) run cells, BLAS runs on one thread, in the workers too, and
+    afterwards on as many as before (a design's matrix products on BLAS's own threads took a core
+    from another cell's kernel). The designs' BLAS product, a reflection kernel's response over
+    the design grid, is bit for bit the same on one thread as on all of them."""
+    from threadpoolctl import threadpool_info, threadpool_limits
+
+    from bowedstring import reflection
+    from bowedstring.run import build_plan
+
+    def blas_threads() -> list[int]:
+        return [lib["num_threads"] for lib in threadpool_info() if lib["user_api"] == "blas"]
+
+    before = blas_threads()
+    assert before, "numpy's BLAS is not seen by threadpoolctl"
+    with execute.executor(workers=2) as (pool, slots):
+        assert slots == 2
+        assert set(blas_threads()) == {1} and set(pool.submit(blas_threads).result()) == {1}
+    assert blas_threads() == before
+    plan = build_plan(string="cello-D", beta=0.1, hairs=6, duration=0.01)
+    omega_dt = 2 * np.pi * np.fft.rfftfreq(reflection.FFT_SIZE)
+    for kernel in plan.bridge + plan.finger:
+        with threadpool_limits(limits=1, user_api="blas"):
+            alone = kernel.response(omega_dt)
+        np.testing.assert_array_equal(kernel.response(omega_dt), alone)
+
+
 def test_a_sweep_over_hairs_stores_each_cells_maps_on_its_own_points(tmp_path):
     """The store's maps have as many points as the most hairs of the grid: a batch written
     together (store.Writer.write) puts each cell's states and temperatures on its own points, the

@@ -7,10 +7,15 @@
   (analysis/compiled.py), while the rest of planning, analysis and storage takes turns under it
   (a few milliseconds a cell, the store's writes included: benchmarks/analysis_cost.py). One process: no worker start-up,
   no pickling of plans or results, one Numba cache load and one set of reflection-kernel designs
-  (plan.py's caches) shared by every cell; nothing outlives the process that started it;
+  (plan.py's caches) shared by every cell; nothing outlives the process that started it. While
+  the threads run, BLAS runs on one thread (threadpoolctl): the cores are the cells', and a
+  reflection design's matrix products on BLAS's own threads took a core from another cell's
+  kernel (OpenBLAS's threads spin between calls: a design took twice its wall time in CPU). The
+  designs are bitwise the same either way (tests/test_sweep.py);
 * ``scheduler=ADDRESS``: an existing Dask distributed cluster, ``scheduler="local"``: a new
   LocalCluster; both through ``Client.get_executor()``. Dask workers start with
-  NUMBA_NUM_THREADS=1 (one process per core, no nested threads) and load the compiled kernel from
+  NUMBA_NUM_THREADS=1 (one process per core, no nested threads; Dask's nannies start them with
+  one BLAS and OpenMP thread too) and load the compiled kernel from
   the Numba cache, which this process fills first so that the workers do not all compile it.
 
 Cells go to the workers in batches (BATCHES_PER_WORKER per worker, at most MAX_BATCH cells) so
@@ -108,9 +113,12 @@ def executor(workers: int | None = None, scheduler: str | None = None):
         if n == 1:
             yield InProcess(), 1
             return
+        from threadpoolctl import threadpool_limits
+
         pool = ThreadPoolExecutor(max_workers=n, thread_name_prefix="bowedstring-cell")
         try:
-            yield pool, n
+            with threadpool_limits(limits=1, user_api="blas"):
+                yield pool, n
         finally:
             pool.shutdown(wait=True, cancel_futures=True)       # the batches running finish (a few cells)
         return
