@@ -10,7 +10,8 @@ Cases (CASES): ``friction-curve``, beta 0.02-0.3 x force 1 mN-2 N, log-spaced (i
 ``enhanced-thermal``, beta 0.02-0.3 x force 0.2 mN-5 N (the grid of sweep.grid, issue 6). Each
 round runs every case and worker count on both trees, alternating which tree goes first, so
 that both see the same load; a start-up run (2 x 2 cells of START_S: import, plans, store,
-workers, first kernel calls; the process's whole wall time) opens each round per tree. Prints
+workers, first kernel calls; the process's whole wall time) opens each round per tree, after the
+libraries' own floor (``floor``: numpy, Zarr and one cached Numba function, none of our code). Prints
 every measurement and, per case, the range of each tree's wall time, of the ratio old / new
 within a round, and of 2 workers against 1. The machine is shared: read ratios from one session, not figures from another day.
 Results: benchmarks/RESULTS.md, section "Sweep".
@@ -23,6 +24,8 @@ import json
 import os
 import subprocess
 import sys
+import tempfile
+import time
 from pathlib import Path
 
 HERE = Path(__file__).resolve().parents[1] / "src"
@@ -45,6 +48,40 @@ cpu = os.times()
 print(json.dumps({"cells": report.cells, "wall_s": t2 - t1, "process_s": t2 - t0,
                   "cpu_s": cpu.user + cpu.system + cpu.children_user + cpu.children_system}))
 """
+
+
+FLOOR_CASE = "start-up floor"
+FLOOR_MODULE = """
+from numba import njit
+
+
+@njit(cache=True, nogil=True)
+def one(x):
+    return x + 1.0
+"""
+FLOOR_CODE = """
+import time
+t0 = time.perf_counter()
+import numpy, zarr
+from floor_module import one
+one(1.0)
+print(time.perf_counter() - t0)
+"""
+
+
+def floor(folder: Path) -> dict:
+    """The libraries' own start-up, none of bowedstring's code: a fresh process that imports numpy
+    and Zarr and calls one cached Numba function (``FLOOR_MODULE`` in ``folder``, its cache there,
+    filled by a first run that is not kept): Numba's import, its first dispatch and what they
+    import (scipy.linalg, through numba.np.linalg) are in every start of a sweep. Wall [s] of the
+    process and of its code."""
+    env = dict(os.environ, PYTHONPATH=str(folder), NUMBA_CACHE_DIR=str(folder / "cache"))
+    (folder / "floor_module.py").write_text(FLOOR_MODULE)
+    for _ in range(2):
+        t0 = time.perf_counter()
+        out = subprocess.run([sys.executable, "-c", FLOOR_CODE], env=env, capture_output=True, text=True, check=True)
+        process = time.perf_counter() - t0
+    return {"process_s": process, "code_s": float(out.stdout.strip())}
 
 
 def measure(src: Path, friction: str, count: int, duration: float, workers: int) -> dict:
@@ -76,8 +113,12 @@ def main() -> None:
     for label, src in trees.items():                    # fill each tree's Numba cache outside the timing
         measure(src, cases[0], 2, START_S, 1)
     results = []
+    scratch = tempfile.TemporaryDirectory(prefix="bowedstring-floor-")
     for r in range(args.rounds):
         order = list(trees.items()) if r % 2 == 0 else list(trees.items())[::-1]
+        m = floor(Path(scratch.name)) | {"round": r, "tree": "libraries", "case": FLOOR_CASE, "load": load()}
+        results.append(m)
+        print(json.dumps(m), flush=True)
         for label, src in order:
             m = measure(src, cases[0], 2, START_S, max(counts)) | {"round": r, "tree": label, "case": "start-up",
                                                               "workers": max(counts), "load": load()}
@@ -90,6 +131,7 @@ def main() -> None:
                         "round": r, "tree": label, "case": case, "workers": workers, "load": load()}
                     results.append(m)
                     print(json.dumps(m), flush=True)
+    scratch.cleanup()
     summarise(results, trees, ["start-up"] + cases, counts)
 
 
@@ -103,6 +145,9 @@ def summarise(results: list, trees: dict, cases: list, counts: list) -> None:
     def span(values):
         return f"{min(values):.2f}-{max(values):.2f}" if values else "-"
 
+    floors = [m["process_s"] for m in results if m["case"] == FLOOR_CASE]
+    print(f"\n{FLOOR_CASE} (a process importing numpy and Zarr and calling one cached Numba function): "
+          f"{span(floors)} s")
     print("\n| case | workers | " + " | ".join(f"{t} wall (s)" for t in trees) + " | old / new | 1 / 2 workers (new) |")
     print("|---|---|" + "---|" * len(trees) + "---|---|")
     for case in cases:
