@@ -581,6 +581,26 @@ def test_bad_plot_requests_are_refused(reference, tmp_path):
     assert not list(tmp_path.iterdir())
 
 
+@pytest.mark.parametrize("cells, slots", [(400, 2), (400, 8), (7, 2), (1, 4), (5000, 2)])
+def test_batches_cover_every_cell_in_order_and_shrink_towards_the_end(cells, slots):
+    """Every cell once, in order; no batch over MAX_BATCH or over about 1/16 of a worker's share;
+    sizes never grow, and once fewer cells are left than TAIL workers' worth of a batch, each batch
+    is at most 1 / (TAIL slots) of what is left after the batches before it (at least one cell),
+    so that the last batches are single cells and the workers finish together."""
+    todo = list(range(cells))
+    cut = execute.batches(todo, slots)
+    assert [c for batch in cut for c in batch] == todo
+    sizes = [len(batch) for batch in cut]
+    assert max(sizes) <= min(execute.MAX_BATCH, max(1, -(-cells // (execute.BATCHES_PER_WORKER * slots))))
+    assert sizes == sorted(sizes, reverse=True) and sizes[-1] == 1
+    left = cells
+    for size in sizes:
+        assert size <= max(1, left // (execute.TAIL * slots))
+        left -= size
+    if cells >= 400:
+        assert sizes[0] == max(sizes) and len(cut) <= cells // sizes[0] + 4 * execute.TAIL * slots * sizes[0].bit_length()
+
+
 def test_workers_must_be_positive(tmp_path):
     result = invoke(*SMALL, "--workers", "0", "--out", tmp_path / "w.zarr")
     assert result.exit_code == 2 and "error: workers" in result.output and not (tmp_path / "w.zarr").exists()

@@ -18,8 +18,9 @@
   one BLAS and OpenMP thread too) and load the compiled kernel from
   the Numba cache, which this process fills first so that the workers do not all compile it.
 
-Cells go to the workers in batches (BATCHES_PER_WORKER per worker, at most MAX_BATCH cells) so
-that the per-task overhead stays small against the cells' run time; a few batches per worker are
+Cells go to the workers in batches (BATCHES_PER_WORKER per worker, at most MAX_BATCH cells, and
+smaller towards the end, so that the workers finish together) so that the per-task overhead
+stays small against the cells' run time; a few batches per worker are
 kept in flight, and this process stores the completed batches at most once every FLUSH_S
 seconds (``_Flushes``: the first at once; a crash loses at most the cells of the last FLUSH_S).
 """
@@ -56,6 +57,7 @@ ADDRESS = re.compile(r"^((tcp|tls|ws|wss|ucx|inproc)://)?[A-Za-z0-9_.\-\[\]:]*[A
 WORKERS_PER_CORE = 8
 BATCHES_PER_WORKER = 16
 MAX_BATCH = 64
+TAIL = 2                    # the last batches: at most 1 / (TAIL workers) of the cells left (batches)
 FLUSH_S = 2.0               # s: completed cells are stored at most about this often (_Flushes)
 FLUSH_CELLS = 256           # cells held before they are stored, however recent the last store
 
@@ -154,9 +156,18 @@ def executor(workers: int | None = None, scheduler: str | None = None):
 
 
 def batches(todo: list, slots: int) -> list[list]:
-    """``todo`` cut into consecutive batches: about BATCHES_PER_WORKER per worker, at most MAX_BATCH."""
+    """``todo`` cut into consecutive batches: about BATCHES_PER_WORKER per worker, at most
+    MAX_BATCH, and towards the end none more than 1 / (TAIL ``slots``) of the cells left after the
+    batches before it, down to one cell, so that the workers finish together: with batches of
+    equal size, one worker could still be running a whole batch when the others had no more
+    (a second of a 20 x 20 sweep's 16 on 2 threads)."""
     size = min(MAX_BATCH, max(1, math.ceil(len(todo) / (BATCHES_PER_WORKER * slots))))
-    return [todo[i:i + size] for i in range(0, len(todo), size)]
+    out, first = [], 0
+    while first < len(todo):
+        n = min(size, max(1, (len(todo) - first) // (TAIL * slots)))
+        out.append(todo[first:first + n])
+        first += n
+    return out
 
 
 @dataclass(frozen=True)
