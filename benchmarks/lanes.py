@@ -1,39 +1,49 @@
 """SIMD lanes across sweep cells, measured: the 6-hair coupled friction-curve solve and the wave
 part of a step, batched over L cells of one beta column, against the scalar kernel's own code.
 
-    PYTHONPATH=src python3 benchmarks/lanes.py [--repeats N] [--lanes 4] [--duration 1.0]
+    PYTHONPATH=src python3 benchmarks/lanes.py [--repeats N] [--lanes 4] [--duration 1.0] [--check-ir]
 
-An experiment for issue 13 item 3 (nothing of it is in the engines). Cells: cello D, beta 0.1,
+An experiment for issue 13 item 3: nothing of it is in the engines. Cells: cello D, beta 0.1,
 6 hairs, the friction curve, Helmholtz start, the sweep's 20 forces (1 mN-2 N, log-spaced). The
 cells of a column share every delay and reflection kernel (sweep/cell.py), so L of them can step
 together with the lane index innermost in memory: the same wave arithmetic on L buffers, the
-friction solve on L independent contact sets.
+friction solve on L independent contact sets. About 75 s at L = 4 and 90 s at L = 8 (compiling
+included) on a 2-core machine.
 
 1. **The coupled solve.** ``lane_solver`` is engines/numba/kernel.py's ``solve_contacts`` with
    friction_rate.py's ``branch`` / ``slip_root`` / ``curve_mu`` (two exponential terms, no table:
-   the friction curve) rewritten lane by lane: each phase a loop over the L lanes of straight-line
-   arithmetic and selects, a lane that is done (or needs no root) masked, the outer iterations and
-   the Newton steps run while any lane needs them (the max over lanes). Same operations in the same
+   the friction curve) rewritten for L lanes: each phase a loop over lanes (or over the N L
+   point-lanes) of straight-line arithmetic and selects (``pick``), a lane that is done or needs
+   no root masked, the outer iterations and the Newton steps run while any lane needs them (the
+   max over lanes), a phase or a point that no lane needs skipped. Same operations in the same
    order per lane, so with libm's exp each lane's S, forces and branches equal the scalar solve's
-   bit for bit. It is replayed on every step's contact inputs rebuilt from a recorded run
-   (slip_cost.contact_inputs, the previous step's recorded branches and sliding speeds) and the
-   scalar solve on the same steps by slip_cost's own compiled replay (make_replays). The script
-   checks the agreement step by step (the scalar replay called one step at a time) and prints the
-   largest relative difference of S and of the forces per lane and the branches that differ. CPU
-   ns per cell-step, thread time, best of ``repeats``: the scalar replay of each cell, and the
-   lanes (a) with np.exp (libm, called lane by lane: LLVM vectorises the rest around the calls) and
-   (b) with ``exp_lanes``, a range reduction and polynomial that vectorises (its error against
-   np.exp over the arguments the replays use is printed in ulp). The solve's divergence: lane-steps
-   of curve evaluation executed against those the lanes needed.
+   bit for bit. For LLVM to pack the lanes, L and N are constants of the compiled code, every
+   value lives in one flat buffer at known offsets, and the lane code compiles with Numba's SLP
+   vectoriser on (``slp_vectorize``; off by default, the tree's kernels keep theirs). Replayed on
+   every step's contact inputs rebuilt from a recorded run (slip_cost.contact_inputs: the
+   previous step's recorded branches and sliding speeds), against the scalar solve on the same
+   steps by slip_cost's own compiled replay (make_replays), called one step at a time for the
+   agreement: the largest relative difference of S and of the forces over the lanes and the
+   branches that differ. CPU ns per cell-step, thread time, best of ``repeats``: the scalar
+   replay, and the lanes (a) with np.exp (libm's, called lane by lane) and (b) with
+   ``exp_lanes``, a range reduction and polynomial that vectorises (its error against np.exp is
+   printed in ulp). Groups: one cell in every lane (no divergence), a group spanning the regimes,
+   and the column in groups of L neighbouring forces, as a sweep would batch them (a last,
+   partial group padded with its last cell). The divergence: the share of the curve evaluations
+   executed that a lane needed.
 2. **The wave part.** The per-step dot products of the reflection kernels (bridge and finger,
    both wave families, and the bridge force) at the plan's tap counts, and the ring-buffer writes:
-   the kernel's own ``_dot`` per cell against the taps shared across lanes on buffers [2P, L].
-3. **The projection.** Per cell of the column: the whole kernel's CPU time (slip_cost.recorded_run),
-   the scalar solve's (its replay over every step), the rest (the difference); with lanes, the rest
-   less the wave saving plus the lane solve per cell. Printed per group of L neighbouring forces
-   (as a sweep would batch them) and over the column.
+   the kernel's own ``_dot`` per cell against the taps shared across lanes (``lane_dot``) on
+   buffers (2P L) with the lane index innermost.
+3. **The projection.** Per group of the column, per cell: the whole kernel's CPU time
+   (slip_cost.recorded_run), split into the solve (the scalar replay) and the rest (at least the
+   wave part: the replay costs more than the solve inside the kernel on some cells); with lanes,
+   the rest less the wave saving plus the solve scaled by the lane replay's cost over the scalar
+   replay's, and the best any lane engine could do, the solve divided by the group's divergence
+   bound (``divergence_bound``: every step priced at its cell's measured scalar cost of a
+   sticking or a slipping step, a lane-step at its dearest lane's). Then the column's totals.
 
-``--check-ir`` prints the vector operations of the compiled lane solve (<L x double> counts).
+``--check-ir`` prints the vector and scalar arithmetic in the compiled lane solves' LLVM IR.
 Results: benchmarks/RESULTS.md, "Session 11: SIMD lanes across cells, measured".
 """
 
@@ -44,29 +54,44 @@ import os
 import re
 import time
 from contextlib import contextmanager
+from functools import partial
 
 import numba
 import numpy as np
 from llvmlite import ir
 from numba import njit, types
 from numba.extending import intrinsic
+from slip_cost import (
+    contact_inputs,
+    cpu_best,
+    kernel_module,
+    make_replays,
+    print_table,
+    recorded_run,
+)
 
-from slip_cost import contact_inputs, cpu_best, kernel_module, make_replays, print_table, recorded_run
-from bowedstring.engines.numba.friction_rate import MU_INF, N_INTERVALS, N_TERMS, TERMS
+from bowedstring.engines.numba.friction_rate import (
+    MU_INF,
+    N_INTERVALS,
+    N_TERMS,
+    NEWTON_ITERATIONS,
+    TERMS,
+)
 from bowedstring.engines.numba.kernel import MAX_CONTACT_ITERATIONS, _dot
-from bowedstring.engines.numba.friction_rate import NEWTON_ITERATIONS
 from bowedstring.run import build_plan
 
 SETTING = {"string": "cello-D", "beta": 0.1, "hairs": 6, "friction": "friction-curve"}
 FORCES = np.geomspace(0.001, 2.0, 20)           # the sweep's forces (sweep_bench.py, friction-curve case)
 SPREAD = (0, 9, 14, 19)                         # indices of a group spanning the regimes (lanes = 4)
+SAME = (0, 14, 19)                              # one cell in every lane: the lanes without divergence
 
-# The lane buffer (lane_solver): rows of L lanes (the solve's scalars per lane, its masks as 1.0 /
-# 0.0, the counts of curve evaluations executed and needed), then the contacts' rows (kernel.py's
-# C_U ... C_SLOPE, C_TOTAL held in the rows PREV, PREV2), then the branches.
-(TOTAL, LO, HI, SWITCHES, LAST, DG_LAST, STICKING, U_STICK, SIZE, G, DG, VANISHED, WORST, EXCESS, Q, YF, GUESS, S,
- RS, RMU, RSLOPE, MU, MU1, MU2, UI, PREV, PREV2, SUM, ACTIVE, ALL_STICK, EVAL, PENDING, SETTLED, LANDS, EXECUTED,
- NEEDED, N_ROWS) = range(37)
+# The lane buffer (lane_solver): rows of L (the solve's scalars per lane, its masks as 1.0 / 0.0),
+# rows of K = N L (per point and lane: the slipping roots' scalars and masks, the counts of curve
+# evaluations executed and needed), the contacts' rows of K (kernel.py's C_U ... C_SLOPE; C_TOTAL
+# is held in the rows PREV, PREV2), then the branches (K).
+(TOTAL, LO, HI, SWITCHES, LAST, DG_LAST, STICKING, U_STICK, SIZE, G, DG, VANISHED, WORST, EXCESS, PREV, PREV2, SUM,
+ ACTIVE, ALL_STICK, SETTLED, LANDS, N_ROWS) = range(22)
+Q, YF, GUESS, S, RS, RMU, RSLOPE, MU, MU1, MU2, UI, PENDING, EVAL, EXECUTED, NEEDED, N_WIDE = range(16)
 U, LOAD, CAP, FORCE, SPEED, AT, SLOPE, N_CONTACT_ROWS = range(8)
 
 LN2_HI, LN2_LO = 6.93147180369123816490e-01, 1.90821492927058770002e-10      # ln 2 = LN2_HI + LN2_LO
@@ -135,113 +160,137 @@ def lane_solver(lanes, points, exp):
     """The compiled lane replay for ``lanes`` cells of ``points`` contacts (constants of the
     compiled code, so that every offset into the lane buffer is known) with the exponential ``exp``
     (exp_libm or exp_lanes): module docstring, item 1. Everything the solve reads and writes is
-    one flat buffer (``buffer_size``): rows of L lanes, then the contacts (7, N, L), then the
-    branches (N, L) as floats, so that LLVM can tell every access apart and pack the lanes."""
+    one flat buffer (``buffer_size``; layout above), so that LLVM can tell every access apart and
+    pack the lanes. The slipping roots of all N points are found together (K = N L elements per
+    Newton step), where solve_contacts finds them point after point: the roots are independent
+    given S, and a point after one whose root vanished keeps its old values, as there."""
     L, N = lanes, points
-    CB = N_ROWS * L                                 # the contacts
-    SB = CB + N_CONTACT_ROWS * N * L                # the branches
+    K = N * L
+    XB = N_ROWS * L                                 # the rows of K
+    CB = XB + N_WIDE * K                            # the contacts
+    SB = CB + N_CONTACT_ROWS * K                    # the branches
 
     @njit(error_model='numpy', inline='always')
     def w_(r, l):
         return r * L + l
 
     @njit(error_model='numpy', inline='always')
-    def c_(r, i, l):
-        return CB + (r * N + i) * L + l
+    def x_(r, k):
+        return XB + r * K + k
 
     @njit(error_model='numpy', inline='always')
-    def s_(i, l):
-        return SB + i * L + l
+    def c_(r, k):
+        return CB + r * K + k
 
     @njit(error_model='numpy', inline='always')
-    def any_row(b, r):
+    def s_(k):
+        return SB + k
+
+    @njit(error_model='numpy', inline='always')
+    def any_of(b, start, count):
+        """Whether any of b[start:start + count] (a mask row or block) is set."""
         hit = False
-        for l in range(L):
-            hit |= b[w_(r, l)] != 0.0
+        for m in range(count):
+            hit |= b[start + m] != 0.0
         return hit
 
     @njit(error_model='numpy', inline='always')
-    def curve_lanes(amps, rates, mu_inf, b, at):
-        """mu, mu', mu'' of the friction curve at row ``at`` into rows MU, MU1, MU2 (curve_mu's
-        terms, in its order); counts the lane-steps executed and those PENDING needed."""
+    def curve_block(amps, rates, mu_inf, b, at, i):
+        """mu, mu', mu'' of the friction curve at row ``at`` of point i's lanes into rows MU, MU1,
+        MU2 (curve_mu's terms, in its order); counts the evaluations executed and those PENDING
+        needed."""
         for l in range(L):
-            b[w_(MU, l)], b[w_(MU1, l)], b[w_(MU2, l)] = mu_inf, 0.0, 0.0
+            k = i * L + l
+            b[x_(MU, k)], b[x_(MU1, k)], b[x_(MU2, k)] = mu_inf, 0.0, 0.0
         for j in range(amps.size):
             a, inv_v = amps[j], rates[j]
             for l in range(L):
-                e = a * exp(-b[w_(at, l)] * inv_v)
-                b[w_(MU, l)] += e
-                b[w_(MU1, l)] -= e * inv_v
-                b[w_(MU2, l)] += e * inv_v * inv_v
+                k = i * L + l
+                e = a * exp(-b[x_(at, k)] * inv_v)
+                b[x_(MU, k)] += e
+                b[x_(MU1, k)] -= e * inv_v
+                b[x_(MU2, k)] += e * inv_v * inv_v
         for l in range(L):
-            b[w_(EXECUTED, l)] += 1.0
-            b[w_(NEEDED, l)] += b[w_(PENDING, l)]
+            k = i * L + l
+            b[x_(EXECUTED, k)] += 1.0
+            b[x_(NEEDED, k)] += b[x_(PENDING, k)]
 
     @njit(error_model='numpy', inline='always')
-    def newton_lanes(amps, rates, mu_inf, b):
-        """friction_rate.slip_root's descent on the PENDING lanes from row S (its Newton loop)."""
-        for _ in range(NEWTON_ITERATIONS):
-            if not any_row(b, PENDING):
-                return
-            curve_lanes(amps, rates, mu_inf, b, S)
-            for l in range(L):
-                q, yf, s, pending = b[w_(Q, l)], b[w_(YF, l)], b[w_(S, l)], b[w_(PENDING, l)] != 0.0
-                mu, slope, curve = b[w_(MU, l)], b[w_(MU1, l)], b[w_(MU2, l)]
-                rs, rmu, rslope = b[w_(RS, l)], b[w_(RMU, l)], b[w_(RSLOPE, l)]
-                gp = 1.0 + yf * slope
-                step = (s - q + yf * mu) / gp
-                new = s - step
-                moves = pending & (gp > 0.0)
-                done = moves & (new > 0.0) & (yf * curve * step * step <= 2e-16 * gp * new)
-                b[w_(S, l)] = pick(moves, new, s)
-                b[w_(RS, l)] = pick(done, new, rs)
-                b[w_(RMU, l)] = pick(done, mu - step * (slope - 0.5 * step * curve), rmu)
-                b[w_(RSLOPE, l)] = pick(done, slope - step * curve, rslope)
-                b[w_(PENDING, l)] = pick(moves & (new > 0.0) & (not done), 1.0, 0.0)
-        if any_row(b, PENDING):                 # out of iterations: the curve where the descent stopped
-            curve_lanes(amps, rates, mu_inf, b, S)
-            for l in range(L):
-                pending = b[w_(PENDING, l)] != 0.0
-                s, mu, slope = b[w_(S, l)], b[w_(MU, l)], b[w_(MU1, l)]
-                rs, rmu, rslope = b[w_(RS, l)], b[w_(RMU, l)], b[w_(RSLOPE, l)]
-                b[w_(RS, l)] = pick(pending, s, rs)
-                b[w_(RMU, l)] = pick(pending, mu, rmu)
-                b[w_(RSLOPE, l)] = pick(pending, slope, rslope)
+    def guess_step(b, i):
+        """slip_root's Newton step from the guess on point i's lanes (rows MU... at GUESS)."""
+        for l in range(L):
+            k = i * L + l
+            q, yf, guess, s = b[x_(Q, k)], b[x_(YF, k)], b[x_(GUESS, k)], b[x_(S, k)]
+            mu, slope, curve = b[x_(MU, k)], b[x_(MU1, k)], b[x_(MU2, k)]
+            first, ev = b[x_(PENDING, k)] != 0.0, b[x_(EVAL, k)] != 0.0
+            gp = 1.0 + yf * slope
+            step = (guess - q + yf * mu) / gp
+            landing = guess - step
+            stepped = first & (gp > 0.0)
+            no_root = stepped & (landing <= 0.0)
+            closer = stepped & (not no_root) & (landing < s)
+            done = closer & (yf * curve * step * step <= 2e-16 * gp * landing)
+            s = pick(closer, landing, s)
+            b[x_(S, k)] = s
+            b[x_(RS, k)] = pick(done, landing, -1.0)
+            b[x_(RMU, k)] = pick(done, mu - step * (slope - 0.5 * step * curve), 0.0)
+            b[x_(RSLOPE, k)] = pick(done, slope - step * curve, 0.0)
+            b[x_(PENDING, k)] = pick(ev & (s > 0.0) & (not (no_root | done)), 1.0, 0.0)
 
     @njit(error_model='numpy', inline='always')
-    def slip_root_lanes(amps, rates, mu_inf, b):
-        """friction_rate.slip_root on the EVAL lanes at rows Q, YF, GUESS: rows RS, RMU, RSLOPE
-        (RS -1: no root)."""
+    def descent_step(b, i):
+        """One step of slip_root's descent on point i's lanes (rows MU... at S)."""
         for l in range(L):
-            q, yf, guess, ev = b[w_(Q, l)], b[w_(YF, l)], b[w_(GUESS, l)], b[w_(EVAL, l)] != 0.0
+            k = i * L + l
+            q, yf, s, pending = b[x_(Q, k)], b[x_(YF, k)], b[x_(S, k)], b[x_(PENDING, k)] != 0.0
+            mu, slope, curve = b[x_(MU, k)], b[x_(MU1, k)], b[x_(MU2, k)]
+            rs, rmu, rslope = b[x_(RS, k)], b[x_(RMU, k)], b[x_(RSLOPE, k)]
+            gp = 1.0 + yf * slope
+            step = (s - q + yf * mu) / gp
+            new = s - step
+            moves = pending & (gp > 0.0)
+            done = moves & (new > 0.0) & (yf * curve * step * step <= 2e-16 * gp * new)
+            b[x_(S, k)] = pick(moves, new, s)
+            b[x_(RS, k)] = pick(done, new, rs)
+            b[x_(RMU, k)] = pick(done, mu - step * (slope - 0.5 * step * curve), rmu)
+            b[x_(RSLOPE, k)] = pick(done, slope - step * curve, rslope)
+            b[x_(PENDING, k)] = pick(moves & (new > 0.0) & (not done), 1.0, 0.0)
+
+    @njit(error_model='numpy', inline='always')
+    def slip_roots(amps, rates, mu_inf, b):
+        """friction_rate.slip_root on the EVAL elements at rows Q, YF, GUESS: rows RS, RMU, RSLOPE
+        (RS -1: no root). A point none of whose lanes needs a step is skipped."""
+        for k in range(K):
+            q, yf, guess, ev = b[x_(Q, k)], b[x_(YF, k)], b[x_(GUESS, k)], b[x_(EVAL, k)] != 0.0
             s = q - yf * mu_inf
-            b[w_(S, l)], b[w_(RS, l)], b[w_(RMU, l)], b[w_(RSLOPE, l)] = s, -1.0, 0.0, 0.0
+            b[x_(S, k)], b[x_(RS, k)], b[x_(RMU, k)], b[x_(RSLOPE, k)] = s, -1.0, 0.0, 0.0
             first = ev & (s > 0.0) & (0.0 < guess) & (guess < s)     # the guess's step first
-            b[w_(PENDING, l)] = pick(first, 1.0, 0.0)
-            b[w_(GUESS, l)] = pick(first, guess, s)
-        if any_row(b, PENDING):
-            curve_lanes(amps, rates, mu_inf, b, GUESS)
-            for l in range(L):
-                q, yf, guess, s = b[w_(Q, l)], b[w_(YF, l)], b[w_(GUESS, l)], b[w_(S, l)]
-                mu, slope, curve = b[w_(MU, l)], b[w_(MU1, l)], b[w_(MU2, l)]
-                first, ev = b[w_(PENDING, l)] != 0.0, b[w_(EVAL, l)] != 0.0
-                gp = 1.0 + yf * slope
-                step = (guess - q + yf * mu) / gp
-                landing = guess - step
-                stepped = first & (gp > 0.0)
-                no_root = stepped & (landing <= 0.0)
-                closer = stepped & (not no_root) & (landing < s)
-                done = closer & (yf * curve * step * step <= 2e-16 * gp * landing)
-                s = pick(closer, landing, s)
-                b[w_(S, l)] = s
-                b[w_(RS, l)] = pick(done, landing, -1.0)
-                b[w_(RMU, l)] = pick(done, mu - step * (slope - 0.5 * step * curve), 0.0)
-                b[w_(RSLOPE, l)] = pick(done, slope - step * curve, 0.0)
-                b[w_(PENDING, l)] = pick(ev & (s > 0.0) & (not (no_root | done)), 1.0, 0.0)
-        else:
-            for l in range(L):
-                b[w_(PENDING, l)] = pick((b[w_(EVAL, l)] != 0.0) & (b[w_(S, l)] > 0.0), 1.0, 0.0)
-        newton_lanes(amps, rates, mu_inf, b)
+            b[x_(PENDING, k)] = pick(first, 1.0, 0.0)
+            b[x_(GUESS, k)] = pick(first, guess, s)
+        for i in range(N):
+            if any_of(b, x_(PENDING, i * L), L):
+                curve_block(amps, rates, mu_inf, b, GUESS, i)
+                guess_step(b, i)
+            else:
+                for l in range(L):
+                    k = i * L + l
+                    b[x_(PENDING, k)] = pick((b[x_(EVAL, k)] != 0.0) & (b[x_(S, k)] > 0.0), 1.0, 0.0)
+        for _ in range(NEWTON_ITERATIONS):      # the descent
+            if not any_of(b, x_(PENDING, 0), K):
+                return
+            for i in range(N):
+                if any_of(b, x_(PENDING, i * L), L):
+                    curve_block(amps, rates, mu_inf, b, S, i)
+                    descent_step(b, i)
+        for i in range(N):                      # out of iterations: the curve where the descent stopped
+            if any_of(b, x_(PENDING, i * L), L):
+                curve_block(amps, rates, mu_inf, b, S, i)
+                for l in range(L):
+                    k = i * L + l
+                    pending = b[x_(PENDING, k)] != 0.0
+                    b[x_(RS, k)] = pick(pending, b[x_(S, k)], b[x_(RS, k)])
+                    b[x_(RMU, k)] = pick(pending, b[x_(MU, k)], b[x_(RMU, k)])
+                    b[x_(RSLOPE, k)] = pick(pending, b[x_(MU1, k)], b[x_(RSLOPE, k)])
 
     @njit(error_model='numpy', inline='always')
     def predicted(speed, at, slope, ui, state, y):
@@ -253,20 +302,21 @@ def lane_solver(lanes, points, exp):
     def solve_lanes(amps, rates, mu_inf, y, y_t, b):
         """kernel.solve_contacts on L lanes of the buffer ``b`` (contacts U, LOAD, CAP, SPEED,
         the branches and rows PREV, PREV2 filled): S per lane into row SUM, the forces, speeds
-        and branches into the buffer."""
+        and branches into the buffer. Element k = i L + l is point i of lane l."""
         for l in range(L):
             b[w_(TOTAL, l)] = 2.0 * b[w_(PREV, l)] - b[w_(PREV2, l)]
             b[w_(LO, l)], b[w_(HI, l)], b[w_(SWITCHES, l)] = -np.inf, np.inf, 0.0
             b[w_(LAST, l)], b[w_(DG_LAST, l)], b[w_(ACTIVE, l)] = np.nan, np.nan, 1.0
         for _ in range(MAX_CONTACT_ITERATIONS):
-            if not any_row(b, ACTIVE):
+            if not any_of(b, w_(ACTIVE, 0), L):
                 break
             for l in range(L):
                 b[w_(STICKING, l)], b[w_(U_STICK, l)] = 0.0, 0.0
                 b[w_(SIZE, l)], b[w_(VANISHED, l)] = abs(b[w_(TOTAL, l)]), -1.0
             for i in range(N):
                 for l in range(L):
-                    sticks, u, total = b[s_(i, l)] == 0.0, b[c_(U, i, l)], b[w_(TOTAL, l)]
+                    k = i * L + l
+                    sticks, u, total = b[s_(k)] == 0.0, b[c_(U, k)], b[w_(TOTAL, l)]
                     sticking, u_stick, size = b[w_(STICKING, l)], b[w_(U_STICK, l)], b[w_(SIZE, l)]
                     b[w_(STICKING, l)] = pick(sticks, sticking + 1.0, sticking)
                     b[w_(U_STICK, l)] = pick(sticks, u_stick + u, u_stick)
@@ -277,46 +327,55 @@ def lane_solver(lanes, points, exp):
                 b[w_(ALL_STICK, l)] = pick(all_stick, 1.0, 0.0)
                 b[w_(G, l)] = total * (1.0 + sticking * y_t / y) + u_stick / y
                 b[w_(DG, l)] = 1.0 + sticking * y_t / y
-                stuck = -u_stick / (y + N * y_t)
-                b[w_(TOTAL, l)] = pick((b[w_(ACTIVE, l)] != 0.0) & all_stick, stuck, total)
-            for i in range(N):                  # each slipping point's root, until one vanishes
+                b[w_(TOTAL, l)] = pick((b[w_(ACTIVE, l)] != 0.0) & all_stick, -u_stick / (y + N * y_t), total)
+            slipping, vanishing = False, False
+            for l in range(L):
+                slipping |= (b[w_(ACTIVE, l)] != 0.0) & (b[w_(ALL_STICK, l)] == 0.0)
+            if slipping:                        # a lane with a slipping point: their roots at this S
+                for i in range(N):
+                    for l in range(L):
+                        k = i * L + l
+                        st, total = b[s_(k)], b[w_(TOTAL, l)]
+                        ev = (b[w_(ACTIVE, l)] != 0.0) & (b[w_(ALL_STICK, l)] == 0.0) & (st != 0.0)
+                        ui = b[c_(U, k)] + y_t * total
+                        b[x_(EVAL, k)] = pick(ev, 1.0, 0.0)
+                        b[x_(UI, k)], b[x_(Q, k)], b[x_(YF, k)] = ui, -st * ui, y * b[c_(LOAD, k)]
+                        b[x_(GUESS, k)] = predicted(b[c_(SPEED, k)], b[c_(AT, k)], b[c_(SLOPE, k)], ui, st, y)
+                if any_of(b, x_(EVAL, 0), K):
+                    slip_roots(amps, rates, mu_inf, b)
+                    for i in range(N):              # taken in point order up to the first that vanished
+                        for l in range(L):
+                            k = i * L + l
+                            st, load, s, mu, slope = b[s_(k)], b[c_(LOAD, k)], b[x_(RS, k)], b[x_(RMU, k)], b[
+                                x_(RSLOPE, k)]
+                            ev, vanished, ui = b[x_(EVAL, k)] != 0.0, b[w_(VANISHED, l)], b[x_(UI, k)]
+                            g, dg, size = b[w_(G, l)], b[w_(DG, l)], b[w_(SIZE, l)]
+                            force, speed, at = b[c_(FORCE, k)], b[c_(SPEED, k)], b[c_(AT, k)]
+                            old_slope = b[c_(SLOPE, k)]
+                            f = st * mu * load
+                            d = -load * slope / (1.0 + y * load * slope)
+                            ev = ev & (vanished < 0.0)
+                            keep = ev & (s > 0.0)
+                            b[w_(VANISHED, l)] = pick(ev & (not s > 0.0), float(i), vanished)
+                            b[c_(FORCE, k)] = pick(keep, f, force)
+                            b[c_(SPEED, k)] = pick(keep, s, speed)
+                            b[c_(AT, k)] = pick(keep, ui, at)
+                            b[c_(SLOPE, k)] = pick(keep, d, old_slope)
+                            b[w_(G, l)] = pick(keep, g - f, g)
+                            b[w_(DG, l)] = pick(keep, dg - y_t * d, dg)
+                            b[w_(SIZE, l)] = pick(keep, size + abs(f), size)
                 for l in range(L):
-                    st, total = b[s_(i, l)], b[w_(TOTAL, l)]
-                    ev = (b[w_(ACTIVE, l)] != 0.0) & (b[w_(ALL_STICK, l)] == 0.0) & (st != 0.0) & (
-                        b[w_(VANISHED, l)] < 0.0)
-                    ui = b[c_(U, i, l)] + y_t * total
-                    b[w_(EVAL, l)] = pick(ev, 1.0, 0.0)
-                    b[w_(UI, l)], b[w_(Q, l)], b[w_(YF, l)] = ui, -st * ui, y * b[c_(LOAD, i, l)]
-                    b[w_(GUESS, l)] = predicted(b[c_(SPEED, i, l)], b[c_(AT, i, l)], b[c_(SLOPE, i, l)], ui, st, y)
-                if not any_row(b, EVAL):
-                    continue
-                slip_root_lanes(amps, rates, mu_inf, b)
-                for l in range(L):
-                    st, load, slope, s, mu = b[s_(i, l)], b[c_(LOAD, i, l)], b[w_(RSLOPE, l)], b[w_(RS, l)], b[w_(RMU, l)]
-                    ev, vanished, ui = b[w_(EVAL, l)] != 0.0, b[w_(VANISHED, l)], b[w_(UI, l)]
-                    g, dg, size = b[w_(G, l)], b[w_(DG, l)], b[w_(SIZE, l)]
-                    force, speed, at, old_slope = b[c_(FORCE, i, l)], b[c_(SPEED, i, l)], b[c_(AT, i, l)], b[
-                        c_(SLOPE, i, l)]
-                    held = s > 0.0
-                    f = st * mu * load
-                    d = -load * slope / (1.0 + y * load * slope)
-                    keep = ev & held
-                    b[w_(VANISHED, l)] = pick(ev & (not held), float(i), vanished)
-                    b[c_(FORCE, i, l)] = pick(keep, f, force)
-                    b[c_(SPEED, i, l)] = pick(keep, s, speed)
-                    b[c_(AT, i, l)] = pick(keep, ui, at)
-                    b[c_(SLOPE, i, l)] = pick(keep, d, old_slope)
-                    b[w_(G, l)] = pick(keep, g - f, g)
-                    b[w_(DG, l)] = pick(keep, dg - y_t * d, dg)
-                    b[w_(SIZE, l)] = pick(keep, size + abs(f), size)
-            for i in range(N):                  # a vanished root: the rule's next branch
-                for l in range(L):
-                    hit = (b[w_(ACTIVE, l)] != 0.0) & (b[w_(VANISHED, l)] == i)
-                    ui = b[c_(U, i, l)] + y_t * b[w_(TOTAL, l)]
-                    st, cap, speed = b[s_(i, l)], b[c_(CAP, i, l)], b[c_(SPEED, i, l)]
-                    after = pick(abs(ui) <= y * cap, 0.0, pick(ui < 0.0, 1.0, -1.0))
-                    b[s_(i, l)] = pick(hit, after, st)
-                    b[c_(SPEED, i, l)] = pick(hit, 0.0, speed)
+                    vanishing |= b[w_(VANISHED, l)] >= 0.0
+            if vanishing:
+                for i in range(N):                  # a vanished root: the rule's next branch
+                    for l in range(L):
+                        k = i * L + l
+                        hit = (b[w_(ACTIVE, l)] != 0.0) & (b[w_(VANISHED, l)] == i)
+                        ui = b[c_(U, k)] + y_t * b[w_(TOTAL, l)]
+                        st, cap, speed = b[s_(k)], b[c_(CAP, k)], b[c_(SPEED, k)]
+                        after = pick(abs(ui) <= y * cap, 0.0, pick(ui < 0.0, 1.0, -1.0))
+                        b[s_(k)] = pick(hit, after, st)
+                        b[c_(SPEED, k)] = pick(hit, 0.0, speed)
             for l in range(L):                  # Newton's step on S
                 active, vanished = b[w_(ACTIVE, l)] != 0.0, b[w_(VANISHED, l)] >= 0.0
                 all_stick = b[w_(ALL_STICK, l)] != 0.0
@@ -344,76 +403,82 @@ def lane_solver(lanes, points, exp):
                 b[w_(DG_LAST, l)] = pick(moves, dg, dg_last)
                 b[w_(TOTAL, l)] = pick(moves, new, total)
                 b[w_(SWITCHES, l)] = pick(restart, switches + 1.0, switches)
-            for i in range(N):                  # a landing Newton step: the forces to first order
-                for l in range(L):
-                    st, total, old = b[s_(i, l)], b[w_(TOTAL, l)], b[w_(LAST, l)]
-                    lands = (b[w_(LANDS, l)] != 0.0) & (st != 0.0)
-                    speed, force, slope = b[c_(SPEED, i, l)], b[c_(FORCE, i, l)], b[c_(SLOPE, i, l)]
-                    ui = b[c_(U, i, l)] + y_t * total
-                    moved = predicted(speed, b[c_(AT, i, l)], slope, ui, st, y)
-                    b[c_(SPEED, i, l)] = pick(lands, moved, speed)
-                    b[c_(FORCE, i, l)] = pick(lands, force + slope * y_t * (total - old), force)
+            if any_of(b, w_(LANDS, 0), L):
+                for i in range(N):              # a landing Newton step: the forces to first order
+                    for l in range(L):
+                        k = i * L + l
+                        st, total, old = b[s_(k)], b[w_(TOTAL, l)], b[w_(LAST, l)]
+                        lands = (b[w_(LANDS, l)] != 0.0) & (st != 0.0)
+                        speed, force, slope = b[c_(SPEED, k)], b[c_(FORCE, k)], b[c_(SLOPE, k)]
+                        ui = b[c_(U, k)] + y_t * total
+                        moved = predicted(speed, b[c_(AT, k)], slope, ui, st, y)
+                        b[c_(SPEED, k)] = pick(lands, moved, speed)
+                        b[c_(FORCE, k)] = pick(lands, force + slope * y_t * (total - old), force)
             for l in range(L):
                 b[w_(WORST, l)], b[w_(EXCESS, l)] = -1.0, 0.0
             for i in range(N):                  # kernel._worst_stick
                 for l in range(L):
-                    e = abs(b[c_(U, i, l)] + y_t * b[w_(TOTAL, l)]) - y * b[c_(CAP, i, l)]
+                    k = i * L + l
+                    e = abs(b[c_(U, k)] + y_t * b[w_(TOTAL, l)]) - y * b[c_(CAP, k)]
                     worst, excess = b[w_(WORST, l)], b[w_(EXCESS, l)]
-                    beyond = (b[s_(i, l)] == 0.0) & (e > excess)
+                    beyond = (b[s_(k)] == 0.0) & (e > excess)
                     b[w_(WORST, l)] = pick(beyond, float(i), worst)
                     b[w_(EXCESS, l)] = pick(beyond, e, excess)
+            flips = False
             for l in range(L):
                 active, worst, switches = b[w_(ACTIVE, l)] != 0.0, b[w_(WORST, l)], b[w_(SWITCHES, l)]
                 lo, hi, last = b[w_(LO, l)], b[w_(HI, l)], b[w_(LAST, l)]
                 checked = active & (b[w_(SETTLED, l)] != 0.0) & (b[w_(VANISHED, l)] < 0.0)
                 done = checked & ((worst < 0.0) | (switches > 4 * N))
                 flip = checked & (not done)
+                flips |= flip
                 b[w_(WORST, l)] = pick(flip, worst, -1.0)
                 b[w_(LO, l)] = pick(flip, -np.inf, lo)
                 b[w_(HI, l)] = pick(flip, np.inf, hi)
                 b[w_(LAST, l)] = pick(flip, np.nan, last)
                 b[w_(SWITCHES, l)] = pick(flip, switches + 1.0, switches)
                 b[w_(ACTIVE, l)] = pick(active & (not done), 1.0, 0.0)
-            for i in range(N):
-                for l in range(L):
-                    hit = b[w_(WORST, l)] == i
-                    st, speed = b[s_(i, l)], b[c_(SPEED, i, l)]
-                    after = pick(b[c_(U, i, l)] + y_t * b[w_(TOTAL, l)] < 0.0, 1.0, -1.0)
-                    b[s_(i, l)] = pick(hit, after, st)
-                    b[c_(SPEED, i, l)] = pick(hit, 0.0, speed)
+            if flips:
+                for i in range(N):
+                    for l in range(L):
+                        k = i * L + l
+                        hit = b[w_(WORST, l)] == i
+                        st, speed = b[s_(k)], b[c_(SPEED, k)]
+                        after = pick(b[c_(U, k)] + y_t * b[w_(TOTAL, l)] < 0.0, 1.0, -1.0)
+                        b[s_(k)] = pick(hit, after, st)
+                        b[c_(SPEED, k)] = pick(hit, 0.0, speed)
         for l in range(L):
             b[w_(SUM, l)] = 0.0
         for i in range(N):
             for l in range(L):
-                sticks, force, speed = b[s_(i, l)] == 0.0, b[c_(FORCE, i, l)], b[c_(SPEED, i, l)]
-                f = -(b[c_(U, i, l)] + y_t * b[w_(TOTAL, l)]) / y
-                force = pick(sticks, f, force)
-                b[c_(FORCE, i, l)] = force
-                b[c_(SPEED, i, l)] = pick(sticks, 0.0, speed)
+                k = i * L + l
+                sticks, force, speed = b[s_(k)] == 0.0, b[c_(FORCE, k)], b[c_(SPEED, k)]
+                force = pick(sticks, -(b[c_(U, k)] + y_t * b[w_(TOTAL, l)]) / y, force)
+                b[c_(FORCE, k)] = force
+                b[c_(SPEED, k)] = pick(sticks, 0.0, speed)
                 b[w_(SUM, l)] += force
 
     @njit(error_model='numpy')
     def replay(amps, rates, mu_inf, y, y_t, steps, u, loads, caps, before, speeds, totals, b, s_out, f_out, st_out):
-        """solve_lanes on the recorded inputs of ``steps`` (arrays (n, N, L), totals (n, L); the
-        branches and speeds of the step before, as slip_cost's coupled replay): S, forces and
-        branches per step into s_out, f_out, st_out ((n_steps, L), (n_steps, N, L))."""
+        """solve_lanes on the recorded inputs of ``steps`` (arrays (n, K), element i L + l point i
+        of lane l; totals (n, L); the branches and speeds of the step before, as slip_cost's
+        coupled replay): S, forces and branches per step into s_out, f_out, st_out ((n_steps, L),
+        (n_steps, K))."""
         acc = 0.0
-        for n in steps:
-            for i in range(N):
-                for l in range(L):
-                    b[c_(U, i, l)], b[c_(LOAD, i, l)], b[c_(CAP, i, l)] = u[n, i, l], loads[n, i, l], caps[n, i, l]
-                    b[c_(SPEED, i, l)] = speeds[n - 1, i, l]
-                    b[s_(i, l)] = before[n - 1, i, l]
-            for l in range(L):
-                b[w_(PREV, l)], b[w_(PREV2, l)] = totals[n - 1, l], totals[n - 2, l]
+        for n in steps:                         # whole rows at a time (vector copies)
+            b[c_(U, 0):c_(U, K)] = u[n]
+            b[c_(LOAD, 0):c_(LOAD, K)] = loads[n]
+            b[c_(CAP, 0):c_(CAP, K)] = caps[n]
+            b[c_(SPEED, 0):c_(SPEED, K)] = speeds[n - 1]
+            b[s_(0):s_(K)] = before[n - 1]
+            b[w_(PREV, 0):w_(PREV, L)] = totals[n - 1]
+            b[w_(PREV2, 0):w_(PREV2, L)] = totals[n - 2]
             solve_lanes(amps, rates, mu_inf, y, y_t, b)
+            s_out[n] = b[w_(SUM, 0):w_(SUM, L)]
+            f_out[n] = b[c_(FORCE, 0):c_(FORCE, K)]
+            st_out[n] = b[s_(0):s_(K)]
             for l in range(L):
-                s_out[n, l] = b[w_(SUM, l)]
                 acc += b[w_(SUM, l)]
-            for i in range(N):
-                for l in range(L):
-                    f_out[n, i, l] = b[c_(FORCE, i, l)]
-                    st_out[n, i, l] = b[s_(i, l)]
         return acc
 
     return replay, solve_lanes
@@ -421,7 +486,7 @@ def lane_solver(lanes, points, exp):
 
 def buffer_size(lanes, points):
     """Length of lane_solver's buffer."""
-    return (N_ROWS + (N_CONTACT_ROWS + 1) * points) * lanes
+    return N_ROWS * lanes + (N_WIDE + N_CONTACT_ROWS + 1) * points * lanes
 
 
 @contextmanager
@@ -472,18 +537,54 @@ class Cell:
         self.state, outputs, self.kernel_s = recorded_run(self.plan, repeats)
         self.inputs = contact_inputs(self.state, outputs, True)
         st = self.inputs["states"]
-        self.slipping = float(np.mean(~((st[2:] == 0).all(axis=1) & (st[1:-1] == 0).all(axis=1))))
+        self.slips = ~((st[2:] == 0).all(axis=1) & (st[1:-1] == 0).all(axis=1))    # per step of ``steps``
+        self.slipping = float(np.mean(self.slips))
         self.steps = np.arange(2, st.shape[0])
+        self.step_s = None          # CPU s of the scalar solve per sticking and per slipping step
+
+    def step_costs(self, coupled, repeats):
+        """(sticking, slipping) CPU s per step of the scalar replay on this cell's steps of each
+        kind (slip_cost's split: a step is sticking where every point sticks before and after)."""
+        if self.step_s is None:
+            c, params = self.inputs, self.state.params
+            costs = []
+            for chosen in (self.steps[~self.slips], self.steps[self.slips]):
+                if chosen.size == 0:
+                    costs.append(0.0)
+                    continue
+                call = partial(coupled, params, c["y"], c["y_t"], chosen, c["u"], c["loads"], c["caps"],
+                               c["states"], c["speeds"], c["totals"], c["states"][0].copy(),
+                               np.zeros_like(self.state.waves.contacts))
+                call()
+                costs.append(cpu_best(call, repeats) / chosen.size)
+            self.step_s = tuple(costs)
+        return self.step_s
 
 
-def lane_stack(cells, key, dtype=np.float64):
-    """The cells' ``key`` input with the lane index innermost: (n, N, L) or (n, L)."""
-    return np.ascontiguousarray(np.stack([c.inputs[key] for c in cells], axis=-1).astype(dtype))
+def divergence_bound(lanes, cells, coupled, repeats):
+    """How much faster than the scalar solve on ``cells`` the group ``lanes`` could step them at
+    the very best: the scalar cost of the cells' steps (each priced at its cell's measured cost
+    per sticking or slipping step) over the cost of the group's steps priced at the dearest
+    lane's (perfect packing, no overhead: a lane-step takes as long as its slowest lane). At most
+    L for L cells; lower the more the lanes diverge."""
+    def priced(cell):
+        sticking, slipping = cell.step_costs(coupled, repeats)
+        return np.where(cell.slips, slipping, sticking)
+
+    return sum(float(np.sum(priced(c))) for c in cells) / float(np.sum(np.max([priced(c) for c in lanes], axis=0)))
+
+
+def lane_stack(cells, key):
+    """The cells' ``key`` input with the lane index innermost: (n, N L) (element i L + l: point i
+    of lane l) or (n, L)."""
+    stacked = np.stack([c.inputs[key] for c in cells], axis=-1).astype(np.float64)
+    return np.ascontiguousarray(stacked.reshape(stacked.shape[0], -1))
 
 
 def solve_group(cells, solvers, coupled, each_step, repeats):
     """Agreement and CPU time of the lane solves against the scalar replay on the cells of one
-    group (module docstring, item 1); a dict of figures."""
+    group (module docstring, item 1): (a dict of figures, the scalar replay's CPU s per cell,
+    each lane solve's CPU s)."""
     first = cells[0]
     params, y, y_t, steps = first.state.params, first.inputs["y"], first.inputs["y_t"], first.steps
     n_steps, n_pts, lanes = first.inputs["u"].shape[0], first.inputs["u"].shape[1], len(cells)
@@ -496,8 +597,7 @@ def solve_group(cells, solvers, coupled, each_step, repeats):
         s_ref, f_ref, st_ref = np.zeros(n_steps), np.zeros((n_steps, n_pts)), np.zeros((n_steps, n_pts))
         each_step(*args, c["states"][0].copy(), contacts0.copy(), force_row, s_ref, f_ref, st_ref)
         reference.append((s_ref, f_ref, st_ref))
-        timed = contacts0.copy()
-        scalar_s.append(cpu_best(lambda: coupled(*args, c["states"][0].copy(), timed), repeats))
+        scalar_s.append(cpu_best(partial(coupled, *args, c["states"][0].copy(), contacts0.copy()), repeats))
     u, loads, caps = lane_stack(cells, "u"), lane_stack(cells, "loads"), lane_stack(cells, "caps")
     before, speeds, totals = lane_stack(cells, "states"), lane_stack(cells, "speeds"), lane_stack(cells, "totals")
     amps, rates, mu_inf = exponential_terms(params.curve)
@@ -506,21 +606,24 @@ def solve_group(cells, solvers, coupled, each_step, repeats):
            "scalar ns/cell-step": 1e9 * sum(scalar_s) / (steps.size * lanes)}
     for name, replay in solvers.items():
         buffer = np.zeros(buffer_size(lanes, n_pts))
-        outs = (np.zeros((n_steps, lanes)), np.zeros((n_steps, n_pts, lanes)), np.zeros((n_steps, n_pts, lanes)))
+        outs = (np.zeros((n_steps, lanes)), np.zeros((n_steps, n_pts * lanes)), np.zeros((n_steps, n_pts * lanes)))
         args = (amps, rates, mu_inf, y, y_t, steps, u, loads, caps, before, speeds, totals, buffer)
         with slp_vectorize():
             replay(*args, *outs)
+        forces, states = (a.reshape(n_steps, n_pts, lanes) for a in outs[1:])
         s_diff, f_diff, branches = 0.0, 0.0, 0
         for lane, (s_ref, f_ref, st_ref) in enumerate(reference):
             s_diff = max(s_diff, relative(outs[0][steps, lane], s_ref[steps]))
-            f_diff = max(f_diff, relative(outs[1][steps, :, lane], f_ref[steps]))
-            branches += int(np.sum(outs[2][steps, :, lane] != st_ref[steps]))
-        executed, needed = (buffer[row * lanes:(row + 1) * lanes].sum() for row in (EXECUTED, NEEDED))
+            f_diff = max(f_diff, relative(forces[steps, :, lane], f_ref[steps]))
+            branches += int(np.sum(states[steps, :, lane] != st_ref[steps]))
+        wide = buffer[N_ROWS * lanes:].reshape(-1, n_pts * lanes)
+        executed, needed = wide[EXECUTED].sum(), wide[NEEDED].sum()
         row[f"{name}: max rel. diff S"], row[f"{name}: forces"] = s_diff, f_diff
         row[f"{name}: branches differing"] = branches
-        row[f"{name}: curve lanes used"] = f"{100 * needed / max(executed, 1):.0f}%"
-        lane_s[name] = cpu_best(lambda: replay(*args, *outs), repeats)
+        row[f"{name}: curve lanes used"] = f"{100 * needed / max(executed, 1.0):.0f}%"
+        lane_s[name] = cpu_best(partial(replay, *args, *outs), repeats)
         row[f"{name} ns/cell-step"] = 1e9 * lane_s[name] / (steps.size * lanes)
+    row["divergence bound"] = divergence_bound(cells, cells, coupled, repeats)
     return row, scalar_s, lane_s
 
 
@@ -547,6 +650,26 @@ def _exp_grid(x):
     return out
 
 
+def lane_dot(lanes):
+    """A compiled out[l] = sum_{j >= first} taps[j] buf[(start + j) L + l] for l < L: the taps
+    shared by the lanes, one accumulator per lane held in a local (written out from generated
+    source, one name per lane, so that the SLP vectoriser packs them; accumulators in an array
+    would be stored and reloaded at every tap)."""
+    names = [f"a{l}" for l in range(lanes)]
+    source = "\n".join([
+        "def dot_lanes(taps, buf, start, first, out):",
+        "    t = taps[first:]",
+        f"    b = buf[(start + first) * {lanes}:(start + taps.size) * {lanes}]",
+        f"    {', '.join(names)} = {', '.join(['0.0'] * lanes)}",
+        "    for j in range(t.size):",
+        "        tj = t[j]",
+        *(f"        {a} += tj * b[j * {lanes} + {l}]" for l, a in enumerate(names)),
+        *(f"    out[{l}] = {a}" for l, a in enumerate(names))])
+    space = {}
+    exec(source, space)                 # noqa: S102 (our own generated text)
+    return njit(error_model='numpy', fastmath=True, inline='always')(space["dot_lanes"])
+
+
 def wave_benches(lanes):
     """(scalar, lane) compiled loops over the wave part of a step (module docstring, item 2)."""
     L = lanes
@@ -568,30 +691,22 @@ def wave_benches(lanes):
             acc += _dot(force_taps, hist_b[0], (n - force_lag - force_taps.size + 1) & (size_b - 1), 0)
         return acc
 
-    @njit(error_model='numpy', fastmath=True, inline='always')
-    def dot_lanes(taps, buf, start, first, out):
-        """out[l] = sum_j taps[j] buf[start + j, l] over j >= first: the taps shared by the lanes."""
-        for l in range(L):
-            out[l] = 0.0
-        for j in range(first, taps.size):
-            t = taps[j]
-            for l in range(L):
-                out[l] += t * buf[start + j, l]
+    dot_lanes = lane_dot(L)
 
     @njit(error_model='numpy')
     def lane(n_steps, lags, taps, pads, force_lag, force_taps, hist_b, hist_f, noise, left, right, force):
-        """scalar's work on L cells at once, buffers (F, 2P, L)."""
+        """scalar's work on L cells at once, buffers (F, 2P L) with the lane index innermost."""
         n_fam, kb, kf = lags.shape[1], taps[0].shape[1], taps[1].shape[1]
-        size_b, size_f = hist_b.shape[1] // 2, hist_f.shape[1] // 2
+        size_b, size_f = hist_b.shape[1] // (2 * L), hist_f.shape[1] // (2 * L)
         acc = 0.0
         for n in range(n_steps):
-            pos_b, pos_f = n & (size_b - 1), n & (size_f - 1)
+            pos_b, pos_f = (n & (size_b - 1)) * L, (n & (size_f - 1)) * L
             for fam in range(n_fam):
                 dot_lanes(taps[0][fam], hist_b[fam], (n - lags[0, fam] - kb + 1) & (size_b - 1), pads[0, fam], left)
                 dot_lanes(taps[1][fam], hist_f[fam], (n - lags[1, fam] - kf + 1) & (size_f - 1), pads[1, fam], right)
                 for l in range(L):
-                    hist_b[fam, pos_b, l] = hist_b[fam, pos_b + size_b, l] = noise[n & 1023] + 0.5 * right[l]
-                    hist_f[fam, pos_f, l] = hist_f[fam, pos_f + size_f, l] = noise[n & 1023] + 0.5 * left[l]
+                    hist_b[fam, pos_b + l] = hist_b[fam, pos_b + size_b * L + l] = noise[n & 1023] + 0.5 * right[l]
+                    hist_f[fam, pos_f + l] = hist_f[fam, pos_f + size_f * L + l] = noise[n & 1023] + 0.5 * left[l]
             dot_lanes(force_taps, hist_b[0], (n - force_lag - force_taps.size + 1) & (size_b - 1), 0, force)
             for l in range(L):
                 acc += force[l]
@@ -611,23 +726,26 @@ def wave_cost(cell, lanes, repeats):
     common = (n_steps, lags, taps, pads, int(ki.force_lag), np.ascontiguousarray(ki.force_taps))
     scalar, lane = wave_benches(lanes)
     hb, hf = np.zeros_like(waves.hist_b), np.zeros_like(waves.hist_f)
-    hb_l, hf_l = np.zeros(hb.shape + (lanes,)), np.zeros(hf.shape + (lanes,))
+    hb_l, hf_l = np.zeros((hb.shape[0], hb.shape[1] * lanes)), np.zeros((hf.shape[0], hf.shape[1] * lanes))
     work = (np.zeros(lanes), np.zeros(lanes), np.zeros(lanes))
     scalar_s = cpu_best(lambda: scalar(*common, hb, hf, noise), repeats + 1)
-    lane_s = cpu_best(lambda: lane(*common, hb_l, hf_l, noise, *work), repeats + 1)
+    with slp_vectorize():
+        lane(*common, hb_l, hf_l, noise, *work)
+    lane_s = cpu_best(lambda: lane(*common, hb_l, hf_l, noise, *work), repeats)
     return 1e9 * scalar_s / n_steps, 1e9 * lane_s / (n_steps * lanes)
 
 
-def vector_ops(dispatcher, lanes):
-    """Counts of <lanes x double> arithmetic, selects and compares in the compiled LLVM IR of
-    ``dispatcher`` (its callees inlined), and its calls of exp."""
+def vector_ops(dispatcher):
+    """Counts of the vector arithmetic (<n x double>, any n > 1: AVX2 packs 4) and of the
+    scalar arithmetic in the optimised LLVM IR of ``dispatcher`` (its callees inlined), and its
+    calls of exp (libm's, scalar, when the lanes call np.exp)."""
     text = "\n".join(dispatcher.inspect_llvm().values())
-    vec = f"<{lanes} x double>"
-    counts = {op: len(re.findall(rf"= {op} (?:\w+ )*{re.escape(vec)}", text)) for op in ("fadd", "fmul", "fsub", "fdiv")}
-    counts["select"] = len(re.findall(rf"= select <{lanes} x i1> [^,]+, {re.escape(vec)}", text))
-    counts["fcmp"] = len(re.findall(rf"= fcmp \w+ {re.escape(vec)}", text))
-    counts["exp calls"] = len(re.findall(r"call [^\n]*@(?:llvm\.exp\.\w+|exp)\(", text))
-    return counts
+    ops = "fadd|fmul|fsub|fdiv|fcmp \\w+"
+    vector = re.findall(rf"= (?:{ops}) (?:\w+ )*<(\d+) x double>", text)
+    return {"vector ops": len(vector), "widths": sorted({int(n) for n in vector}),
+            "scalar ops": len(re.findall(rf"= (?:{ops}) (?:\w+ )*double ", text)),
+            "vector selects": len(re.findall(r"= select <\d+ x i1>", text)),
+            "exp calls": len(re.findall(r"call [^\n]*@(?:llvm\.exp\.\w+|exp)\(", text))}
 
 
 def main() -> None:
@@ -638,18 +756,20 @@ def main() -> None:
     parser.add_argument("--check-ir", action="store_true", help="print the vector operations of the lane solves")
     args = parser.parse_args()
     lanes, repeats = args.lanes, args.repeats
-    print("load %.2f %.2f %.2f" % os.getloadavg(), f"| lanes {lanes} | repeats {repeats} | {args.duration} s cells")
+    load = ", ".join(f"{x:.2f}" for x in os.getloadavg())
+    print(f"load {load} | lanes {lanes} | repeats {repeats} | {args.duration} s cells")
     t0 = time.perf_counter()
     cells = [Cell(float(f), args.duration, repeats) for f in FORCES]
     coupled, _ = make_replays(kernel_module(cells[0].state.law))
     each_step = scalar_stepper(coupled)
     points = SETTING["hairs"]
-    solvers = {name: lane_solver(lanes, points, exp)[0] for name, exp in (("libm exp", exp_libm), ("poly exp", exp_lanes))}
+    solvers = {name: lane_solver(lanes, points, exp)[0]
+               for name, exp in (("libm exp", exp_libm), ("poly exp", exp_lanes))}
     if args.check_ir:
         first = cells[0]
         for name, replay in solvers.items():
             solve_group([first] * lanes, {name: replay}, coupled, each_step, 1)
-            print(name, vector_ops(replay, lanes))
+            print(name, vector_ops(replay))
     top = max(float(np.max(c.inputs["speeds"])) for c in cells)
     rates = exponential_terms(cells[0].state.params.curve)[1]
     print(f"exp_lanes against np.exp, largest / mean ulp: on [-{2 * top * rates.max():.0f}, 0] (twice the largest "
@@ -657,44 +777,52 @@ def main() -> None:
           % (*exp_error(-2 * top * rates.max()), *exp_error(-745.0)))
     groups = [cells[k:k + lanes] for k in range(0, len(cells), lanes)]
     spread = [[cells[k] for k in SPREAD[:lanes]]] if lanes <= len(SPREAD) else []
+    same = [[cells[k]] * lanes for k in SAME]
     rows, projection = [], []
-    for group in spread + groups:
+    for group in same + spread + groups:
         real = len(group)
         padded = group + [group[-1]] * (lanes - real)        # a partial batch runs its lanes anyway
         row, scalar_s, lane_s = solve_group(padded, solvers, coupled, each_step, repeats)
         rows.append(row)
-        if group not in spread:
-            projection.append((group, scalar_s[:real], lane_s))
+        if group in groups:
+            projection.append((group, scalar_s[:real], lane_s, divergence_bound(padded, group, coupled, repeats)))
     print("\nThe coupled solve, replayed (ns per cell-step; max relative differences against the scalar replay):")
     print_table(rows, number="{:.3g}")
     scalar_wave, lane_wave = wave_cost(cells[0], lanes, repeats)
     print(f"\nThe wave part (ns per cell-step): scalar {scalar_wave:.1f}, lanes {lane_wave:.1f}")
-    print_projection(projection, scalar_wave - lane_wave)
+    print_projection(projection, scalar_wave, lane_wave)
     print(f"\n{time.perf_counter() - t0:.0f} s")
 
 
-def print_projection(projection, wave_saving):
-    """Per group and over the column: today's kernel CPU per cell [ms], its scalar solve and rest,
-    and the projected kernel with lanes (rest - wave saving + the lane solve's share)."""
-    rows, today, lanes_total = [], 0.0, {}
-    for group, scalar_s, lane_s in projection:
+def print_projection(projection, wave_scalar, wave_lanes):
+    """Per group and over the column: today's kernel CPU per cell [ms] and its split, the solve
+    (the scalar replay; where that leaves less than the wave part for the rest, the rest is taken
+    as the wave part: the replay costs more than the solve inside the kernel) and the rest; the
+    kernel with lanes: the rest less the wave saving (none where the lane layout is slower: the
+    scalar dots would stay) plus the solve times the lane replay's cost over the scalar replay's;
+    and the best lanes could do, the solve divided by the group's divergence_bound."""
+    rows, today, totals = [], 0.0, {}
+    for group, scalar_s, lane_s, bound in projection:
         real, n_steps = len(group), group[0].plan.n_steps
         kernel = sum(c.kernel_s for c in group) / real
-        solve = sum(scalar_s) / real
-        rest = kernel - solve
+        replayed = sum(scalar_s) / real
+        rest = max(kernel - replayed, 1e-9 * wave_scalar * n_steps)
+        solve = kernel - rest
         out = {"forces [N]": f"{group[0].force:.3g}-{group[-1].force:.3g}", "kernel ms/cell": 1e3 * kernel,
                "solve ms/cell": 1e3 * solve, "rest ms/cell": 1e3 * rest}
         today += kernel * real
-        for name, seconds in lane_s.items():         # a padded batch's lanes cost the real cells
-            projected = rest - wave_saving * n_steps * 1e-9 + seconds / real
-            out[f"{name}: kernel ms/cell"] = 1e3 * projected
-            out[f"{name}: ratio"] = kernel / projected
-            lanes_total[name] = lanes_total.get(name, 0.0) + projected * real
+        kept = rest - 1e-9 * max(wave_scalar - wave_lanes, 0.0) * n_steps
+        projected = {name: kept + solve * (seconds / real) / replayed     # a padded batch's lanes: the real cells'
+                     for name, seconds in lane_s.items()}
+        projected["divergence bound"] = kept + solve / bound
+        for label, value in projected.items():
+            out[f"{label}: ms/cell"], out[f"{label}: ratio"] = 1e3 * value, kernel / value
+            totals[label] = totals.get(label, 0.0) + value * real
         rows.append(out)
-    print("\nProjection (kernel CPU per cell; rest = kernel - scalar solve; lanes: rest - wave saving + lane solve):")
+    print("\nProjection (kernel CPU per cell, today and with lanes; module docstring, item 3):")
     print_table(rows, number="{:.2f}")
-    for name, total in lanes_total.items():
-        print(f"column, {name}: today {today:.3f} s, with lanes {total:.3f} s, {today / total:.2f}x less kernel time")
+    for label, total in totals.items():
+        print(f"column, {label}: today {today:.3f} s, with lanes {total:.3f} s: {today / total:.2f}x less kernel time")
 
 
 if __name__ == "__main__":
