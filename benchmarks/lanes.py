@@ -39,9 +39,11 @@ included) on a 2-core machine.
    (slip_cost.recorded_run), split into the solve (the scalar replay) and the rest (at least the
    wave part: the replay costs more than the solve inside the kernel on some cells); with lanes,
    the rest less the wave saving plus the solve scaled by the lane replay's cost over the scalar
-   replay's, and the best any lane engine could do, the solve divided by the group's divergence
-   bound (``divergence_bound``: every step priced at its cell's measured scalar cost of a
-   sticking or a slipping step, a lane-step at its dearest lane's). Then the column's totals.
+   replay's; and two bounds for perfect packing: the solve divided by the group's divergence bound
+   (``divergence_bound``: every step priced at its cell's measured scalar cost of a sticking or
+   a slipping step, a lane-step at its dearest lane's), and divided by L times the share of the
+   curve evaluation slots the lanes used (the iterations' divergence; the real cells' share of
+   a padded group). Then the column's totals.
 
 ``--check-ir`` prints the vector and scalar arithmetic in the compiled lane solves' LLVM IR.
 Results: benchmarks/RESULTS.md, "Session 11: SIMD lanes across cells, measured".
@@ -584,13 +586,13 @@ def lane_stack(cells, key):
 def solve_group(cells, solvers, coupled, each_step, repeats):
     """Agreement and CPU time of the lane solves against the scalar replay on the cells of one
     group (module docstring, item 1): (a dict of figures, the scalar replay's CPU s per cell,
-    each lane solve's CPU s)."""
+    each lane solve's CPU s, the lowest share of its curve evaluations that a lane needed)."""
     first = cells[0]
     params, y, y_t, steps = first.state.params, first.inputs["y"], first.inputs["y_t"], first.steps
     n_steps, n_pts, lanes = first.inputs["u"].shape[0], first.inputs["u"].shape[1], len(cells)
     contacts0 = np.zeros_like(first.state.waves.contacts)
     force_row = kernel_module(first.state.law).C_FORCE
-    scalar_s, reference, lane_s = [], [], {}
+    scalar_s, reference, lane_s, used = [], [], {}, {}
     for cell in cells:
         c = cell.inputs
         args = (params, y, y_t, steps, c["u"], c["loads"], c["caps"], c["states"], c["speeds"], c["totals"])
@@ -620,11 +622,12 @@ def solve_group(cells, solvers, coupled, each_step, repeats):
         executed, needed = wide[EXECUTED].sum(), wide[NEEDED].sum()
         row[f"{name}: max rel. diff S"], row[f"{name}: forces"] = s_diff, f_diff
         row[f"{name}: branches differing"] = branches
-        row[f"{name}: curve lanes used"] = f"{100 * needed / max(executed, 1.0):.0f}%"
+        used[name] = needed / max(executed, 1.0)
+        row[f"{name}: curve lanes used"] = f"{100 * used[name]:.0f}%"
         lane_s[name] = cpu_best(partial(replay, *args, *outs), repeats)
         row[f"{name} ns/cell-step"] = 1e9 * lane_s[name] / (steps.size * lanes)
     row["divergence bound"] = divergence_bound(cells, cells, coupled, repeats)
-    return row, scalar_s, lane_s
+    return row, scalar_s, lane_s, min(used.values())
 
 
 def relative(a, b):
@@ -782,10 +785,11 @@ def main() -> None:
     for group in same + spread + groups:
         real = len(group)
         padded = group + [group[-1]] * (lanes - real)        # a partial batch runs its lanes anyway
-        row, scalar_s, lane_s = solve_group(padded, solvers, coupled, each_step, repeats)
+        row, scalar_s, lane_s, used = solve_group(padded, solvers, coupled, each_step, repeats)
         rows.append(row)
         if group in groups:
-            projection.append((group, scalar_s[:real], lane_s, divergence_bound(padded, group, coupled, repeats)))
+            bounds = (divergence_bound(padded, group, coupled, repeats), used * real)    # L used, the real share
+            projection.append((group, scalar_s[:real], lane_s, bounds))
     print("\nThe coupled solve, replayed (ns per cell-step; max relative differences against the scalar replay):")
     print_table(rows, number="{:.3g}")
     scalar_wave, lane_wave = wave_cost(cells[0], lanes, repeats)
@@ -800,9 +804,12 @@ def print_projection(projection, wave_scalar, wave_lanes):
     as the wave part: the replay costs more than the solve inside the kernel) and the rest; the
     kernel with lanes: the rest less the wave saving (none where the lane layout is slower: the
     scalar dots would stay) plus the solve times the lane replay's cost over the scalar replay's;
-    and the best lanes could do, the solve divided by the group's divergence_bound."""
+    and two bounds of what perfect packing could do: the solve divided by the group's
+    divergence_bound (divergence between sticking and slipping steps), and by the real cells'
+    share of L times the curve evaluation slots used (divergence in the iterations, at the
+    prototype's packing by point)."""
     rows, today, totals = [], 0.0, {}
-    for group, scalar_s, lane_s, bound in projection:
+    for group, scalar_s, lane_s, (steps_bound, slots_bound) in projection:
         real, n_steps = len(group), group[0].plan.n_steps
         kernel = sum(c.kernel_s for c in group) / real
         replayed = sum(scalar_s) / real
@@ -814,7 +821,8 @@ def print_projection(projection, wave_scalar, wave_lanes):
         kept = rest - 1e-9 * max(wave_scalar - wave_lanes, 0.0) * n_steps
         projected = {name: kept + solve * (seconds / real) / replayed     # a padded batch's lanes: the real cells'
                      for name, seconds in lane_s.items()}
-        projected["divergence bound"] = kept + solve / bound
+        projected["divergence bound"] = kept + solve / steps_bound
+        projected["slot bound"] = kept + solve / slots_bound
         for label, value in projected.items():
             out[f"{label}: ms/cell"], out[f"{label}: ratio"] = 1e3 * value, kernel / value
             totals[label] = totals.get(label, 0.0) + value * real
