@@ -467,20 +467,19 @@ def lane_solver(lanes, points, exp):
         coupled replay): S, forces and branches per step into s_out, f_out, st_out ((n_steps, L),
         (n_steps, K))."""
         acc = 0.0
-        for n in steps:                         # whole rows at a time (vector copies)
-            b[c_(U, 0):c_(U, K)] = u[n]
-            b[c_(LOAD, 0):c_(LOAD, K)] = loads[n]
-            b[c_(CAP, 0):c_(CAP, K)] = caps[n]
-            b[c_(SPEED, 0):c_(SPEED, K)] = speeds[n - 1]
-            b[s_(0):s_(K)] = before[n - 1]
-            b[w_(PREV, 0):w_(PREV, L)] = totals[n - 1]
-            b[w_(PREV2, 0):w_(PREV2, L)] = totals[n - 2]
-            solve_lanes(amps, rates, mu_inf, y, y_t, b)
-            s_out[n] = b[w_(SUM, 0):w_(SUM, L)]
-            f_out[n] = b[c_(FORCE, 0):c_(FORCE, K)]
-            st_out[n] = b[s_(0):s_(K)]
+        width = u.shape[1]                      # K, but not a constant: the copies then vectorise
+        for n in steps:                         # (checked for overlap at run time) instead of unrolling
+            for k in range(width):
+                b[c_(U, k)], b[c_(LOAD, k)], b[c_(CAP, k)] = u[n, k], loads[n, k], caps[n, k]
+                b[c_(SPEED, k)], b[s_(k)] = speeds[n - 1, k], before[n - 1, k]
             for l in range(L):
+                b[w_(PREV, l)], b[w_(PREV2, l)] = totals[n - 1, l], totals[n - 2, l]
+            solve_lanes(amps, rates, mu_inf, y, y_t, b)
+            for l in range(L):
+                s_out[n, l] = b[w_(SUM, l)]
                 acc += b[w_(SUM, l)]
+            for k in range(width):
+                f_out[n, k], st_out[n, k] = b[c_(FORCE, k)], b[s_(k)]
         return acc
 
     return replay, solve_lanes
