@@ -7,7 +7,7 @@ An experiment for issue 13 item 3: nothing of it is in the engines. Cells: cello
 6 hairs, the friction curve, Helmholtz start, the sweep's 20 forces (1 mN-2 N, log-spaced). The
 cells of a column share every delay and reflection kernel (sweep/cell.py), so L of them can step
 together with the lane index innermost in memory: the same wave arithmetic on L buffers, the
-friction solve on L independent contact sets. About 75 s at L = 4 and 90 s at L = 8 (compiling
+friction solve on L independent contact sets. About 100 s at L = 4 and 120 s at L = 8 (compiling
 included) on a 2-core machine.
 
 1. **The coupled solve.** ``lane_solver`` is engines/numba/kernel.py's ``solve_contacts`` with
@@ -131,21 +131,9 @@ def exp_lanes(x):
     rounding level (measured: ``exp_error``)."""
     k = np.floor(x * LOG2E + 0.5)
     r = (x - k * LN2_HI) - k * LN2_LO
-    c = INV_FACTORIAL
-    p = c[13]
-    p = p * r + c[12]
-    p = p * r + c[11]
-    p = p * r + c[10]
-    p = p * r + c[9]
-    p = p * r + c[8]
-    p = p * r + c[7]
-    p = p * r + c[6]
-    p = p * r + c[5]
-    p = p * r + c[4]
-    p = p * r + c[3]
-    p = p * r + c[2]
-    p = p * r + c[1]
-    p = p * r + c[0]
+    p = 0.0
+    for j in range(len(INV_FACTORIAL) - 1, -1, -1):       # Horner, highest power first
+        p = p * r + INV_FACTORIAL[j]
     k = max(k, -1075.0)
     half = np.floor(0.5 * k)
     value = p * _exponent_bits(TWO_52 + 1023.0 + half) * _exponent_bits(TWO_52 + 1023.0 + (k - half))
