@@ -24,7 +24,8 @@ included) on a 2-core machine.
    previous step's recorded branches and sliding speeds), against the scalar solve on the same
    steps by slip_cost's own compiled replay (make_replays), called one step at a time for the
    agreement: the largest relative difference of S and of the forces over the lanes and the
-   branches that differ. CPU ns per cell-step, thread time, best of ``repeats``: the scalar
+   branches that differ, and a verdict (``print_agreement``: the libm lanes must be bitwise
+   equal and no branch may differ, else the script stops with an error). CPU ns per cell-step, thread time, best of ``repeats``: the scalar
    replay, and the lanes (a) with np.exp (libm's, called lane by lane) and (b) with
    ``exp_lanes``, a range reduction and polynomial that vectorises (its error against np.exp is
    printed in ulp). Groups: one cell in every lane (no divergence), a group spanning the regimes,
@@ -779,10 +780,25 @@ def main() -> None:
             projection.append((group, scalar_s[:real], lane_s, bounds))
     print("\nThe coupled solve, replayed (ns per cell-step; max relative differences against the scalar replay):")
     print_table(rows, number="{:.3g}")
+    print_agreement(rows, solvers)
     scalar_wave, lane_wave = wave_cost(cells[0], lanes, repeats)
     print(f"\nThe wave part (ns per cell-step): scalar {scalar_wave:.1f}, lanes {lane_wave:.1f}")
     print_projection(projection, scalar_wave, lane_wave)
     print(f"\n{time.perf_counter() - t0:.0f} s")
+
+
+def print_agreement(rows, solvers):
+    """Say whether each lane solve agreed with the scalar solve on every step of every group:
+    bitwise for libm's exp (else the experiment measures nothing: exit with an error), to the
+    largest relative differences printed for exp_lanes; no branch may differ."""
+    for name in solvers:
+        s_diff = max(row[f"{name}: max rel. diff S"] for row in rows)
+        f_diff = max(row[f"{name}: forces"] for row in rows)
+        branches = sum(row[f"{name}: branches differing"] for row in rows)
+        print(f"agreement, {name}: S to {s_diff:.2g}, forces to {f_diff:.2g} relative, {branches} branches differ"
+              + (" (bitwise)" if s_diff == f_diff == branches == 0 else ""))
+        if branches or (name == "libm exp" and s_diff + f_diff > 0.0):
+            raise SystemExit(f"the {name} lanes disagree with the scalar solve: nothing measured")
 
 
 def print_projection(projection, wave_scalar, wave_lanes):
