@@ -11,7 +11,8 @@ Cases (CASES): ``friction-curve``, beta 0.02-0.3 x force 1 mN-2 N, log-spaced (i
 round runs every case and worker count on both trees, alternating which tree goes first, so
 that both see the same load; a start-up run (2 x 2 cells of START_S: import, plans, store,
 workers, first kernel calls; the process's whole wall time) opens each round per tree, after the
-libraries' own floor (``floor``: numpy, Zarr and one cached Numba function, none of our code). Prints
+libraries' own floor (``floor``: numpy, Zarr and one cached Numba function, none of our code), and
+each case with 2 workers after what the machine gives two threads (``ceiling``). Prints
 every measurement and, per case, the range of each tree's wall time, of the ratio old / new
 within a round, and of 2 workers against 1. The machine is shared: read ratios from one session, not figures from another day.
 Results: benchmarks/RESULTS.md, section "Sweep".
@@ -84,6 +85,46 @@ def floor(folder: Path) -> dict:
     return {"process_s": process, "code_s": float(out.stdout.strip())}
 
 
+CEILING_CASE = "2-thread ceiling"
+CEILING_CELLS = 24
+CEILING_CODE = """
+import json, sys, time
+from concurrent.futures import ThreadPoolExecutor
+from bowedstring.stream import run_in_memory
+from bowedstring.sweep import Sweep, parse_range
+from bowedstring.sweep.cell import cell_plan
+friction, forces, betas, count, cells = sys.argv[1:6]
+sweep = Sweep("schelleng", (parse_range("force", f"{forces}:{count}"), parse_range("beta", f"{betas}:{count}")),
+              {"hairs": 6, "friction": friction, "duration": 1.0})
+every = list(sweep.indices())
+plans = [cell_plan(sweep.arguments(i)) for i in every[:: max(1, len(every) // int(cells))][: int(cells)]]
+run_in_memory(plans[0])
+ratios = []
+for _ in range(2):
+    t0 = time.perf_counter()
+    for plan in plans:
+        run_in_memory(plan)
+    t1 = time.perf_counter()
+    with ThreadPoolExecutor(2) as pool:
+        list(pool.map(run_in_memory, plans))
+    ratios.append((t1 - t0) / (time.perf_counter() - t1))
+print(json.dumps({"ratio": max(ratios)}))
+"""
+
+
+def ceiling(src: Path, friction: str, count: int) -> dict:
+    """What this machine gives two threads at this moment: the kernel alone (nogil) on
+    CEILING_CELLS cells spread over the case's grid, one thread after another against two at once
+    (the better of two tries), in a fresh process on the tree ``src``: the most two workers could
+    gain over one, against which to read the sweeps' 1 / 2 workers (a shared machine whose second
+    core is busy elsewhere gives less than 2)."""
+    forces, betas = CASES[friction]
+    env = dict(os.environ, PYTHONPATH=str(src))
+    out = subprocess.run([sys.executable, "-c", CEILING_CODE, friction, forces, betas, str(count), str(CEILING_CELLS)],
+                         env=env, capture_output=True, text=True, check=True)
+    return json.loads(out.stdout.strip().splitlines()[-1])
+
+
 def measure(src: Path, friction: str, count: int, duration: float, workers: int) -> dict:
     """One sweep in a fresh process on the tree ``src``: wall [s] of run_sweep, of the process
     (imports included), and CPU [s] of the process and its children."""
@@ -125,6 +166,11 @@ def main() -> None:
             results.append(m)
             print(json.dumps(m), flush=True)
         for case in cases:
+            if 2 in counts:
+                m = ceiling(HERE, case, args.count) | {"round": r, "tree": "new", "case": f"{case} {CEILING_CASE}",
+                                                       "load": load()}
+                results.append(m)
+                print(json.dumps(m), flush=True)
             for workers in counts:
                 for label, src in order:
                     m = measure(src, case, args.count, args.duration, workers) | {
@@ -158,6 +204,11 @@ def summarise(results: list, trees: dict, cases: list, counts: list) -> None:
             scaling = [one[r] / two[r] for r in two if r in one] if workers == 2 else []
             print(f"| {case} | {workers} | " + " | ".join(span(list(w[t].values())) for t in trees)
                   + f" | {span(ratio)} | {span(scaling)} |")
+    for case in cases:
+        ratios = [m["ratio"] for m in results if m["case"] == f"{case} {CEILING_CASE}"]
+        if ratios:
+            print(f"\n{case}: {CEILING_CASE} (the kernel alone on {CEILING_CELLS} cells, 1 thread / 2 threads): "
+                  f"{span(ratios)}")
 
 
 if __name__ == "__main__":
