@@ -33,14 +33,16 @@ HERE = Path(__file__).resolve().parents[1] / "src"
 START_S = 0.3          # s per cell of the start-up run (2 x 2 cells; the analysis reads 10.6 periods, 0.15 s of cello-D)
 CASES = {"friction-curve": ("0.001:2", "0.02:0.3"), "enhanced-thermal": ("0.0002:5", "0.02:0.3")}
 
-CODE = """
+SETUP = """
 import json, os, sys, tempfile, time
 t0 = time.perf_counter()
 from bowedstring.sweep import Sweep, parse_range, run_sweep
-friction, forces, betas, count, duration, workers = sys.argv[1:7]
-count, duration, workers = int(count), float(duration), int(workers)
+friction, forces, betas, count, duration, extra = sys.argv[1:7]
 sweep = Sweep("schelleng", (parse_range("force", f"{forces}:{count}"), parse_range("beta", f"{betas}:{count}")),
-              {"hairs": 6, "friction": friction, "duration": duration})
+              {"hairs": 6, "friction": friction, "duration": float(duration)})
+"""
+CODE = SETUP + """
+workers = int(extra)
 with tempfile.TemporaryDirectory(prefix="bowedstring-sweep-bench-") as folder:
     t1 = time.perf_counter()
     report = run_sweep(sweep, os.path.join(folder, "bench.zarr"), workers=workers)
@@ -80,24 +82,19 @@ def floor(folder: Path) -> dict:
     (folder / "floor_module.py").write_text(FLOOR_MODULE)
     for _ in range(2):
         t0 = time.perf_counter()
-        out = subprocess.run([sys.executable, "-c", FLOOR_CODE], env=env, capture_output=True, text=True, check=True)
+        code = float(_last_line(FLOOR_CODE, [], env))
         process = time.perf_counter() - t0
-    return {"process_s": process, "code_s": float(out.stdout.strip())}
+    return {"process_s": process, "code_s": code}
 
 
 CEILING_CASE = "2-thread ceiling"
 CEILING_CELLS = 24
-CEILING_CODE = """
-import json, sys, time
+CEILING_CODE = SETUP + """
 from concurrent.futures import ThreadPoolExecutor
 from bowedstring.stream import run_in_memory
-from bowedstring.sweep import Sweep, parse_range
 from bowedstring.sweep.cell import cell_plan
-friction, forces, betas, count, cells = sys.argv[1:6]
-sweep = Sweep("schelleng", (parse_range("force", f"{forces}:{count}"), parse_range("beta", f"{betas}:{count}")),
-              {"hairs": 6, "friction": friction, "duration": 1.0})
 every = list(sweep.indices())
-plans = [cell_plan(sweep.arguments(i)) for i in every[:: max(1, len(every) // int(cells))][: int(cells)]]
+plans = [cell_plan(sweep.arguments(i)) for i in every[:: max(1, len(every) // int(extra))][: int(extra)]]
 run_in_memory(plans[0])
 ratios = []
 for _ in range(2):
@@ -108,7 +105,7 @@ for _ in range(2):
     with ThreadPoolExecutor(2) as pool:
         list(pool.map(run_in_memory, plans))
     ratios.append((t1 - t0) / (time.perf_counter() - t1))
-print(json.dumps({"ratio": max(ratios)}))
+print(json.dumps({"ratio": max(ratios), "cells": len(plans)}))
 """
 
 
@@ -118,21 +115,27 @@ def ceiling(src: Path, friction: str, count: int) -> dict:
     (the better of two tries), in a fresh process on the tree ``src``: the most two workers could
     gain over one, against which to read the sweeps' 1 / 2 workers (a shared machine whose second
     core is busy elsewhere gives less than 2)."""
-    forces, betas = CASES[friction]
-    env = dict(os.environ, PYTHONPATH=str(src))
-    out = subprocess.run([sys.executable, "-c", CEILING_CODE, friction, forces, betas, str(count), str(CEILING_CELLS)],
-                         env=env, capture_output=True, text=True, check=True)
-    return json.loads(out.stdout.strip().splitlines()[-1])
+    return _sweep_process(src, CEILING_CODE, friction, count, 1.0, CEILING_CELLS)
 
 
 def measure(src: Path, friction: str, count: int, duration: float, workers: int) -> dict:
     """One sweep in a fresh process on the tree ``src``: wall [s] of run_sweep, of the process
     (imports included), and CPU [s] of the process and its children."""
+    return _sweep_process(src, CODE, friction, count, duration, workers)
+
+
+def _sweep_process(src: Path, code: str, friction: str, count: int, duration: float, extra: int) -> dict:
+    """The JSON that ``code`` (SETUP and its own lines: the case's count x count sweep of cells of
+    ``duration`` [s], and ``extra``) prints in a fresh process on the tree ``src``."""
     forces, betas = CASES[friction]
     env = dict(os.environ, PYTHONPATH=str(src))
-    out = subprocess.run([sys.executable, "-c", CODE, friction, forces, betas, str(count), str(duration),
-                          str(workers)], env=env, capture_output=True, text=True, check=True)
-    return json.loads(out.stdout.strip().splitlines()[-1])
+    return json.loads(_last_line(code, [friction, forces, betas, str(count), str(duration), str(extra)], env))
+
+
+def _last_line(code: str, args: list[str], env: dict) -> str:
+    """The last line ``python -c code args`` prints, in a fresh process with ``env``."""
+    out = subprocess.run([sys.executable, "-c", code, *args], env=env, capture_output=True, text=True, check=True)
+    return out.stdout.strip().splitlines()[-1]
 
 
 def load() -> str:
@@ -154,30 +157,25 @@ def main() -> None:
     for label, src in trees.items():                    # fill each tree's Numba cache outside the timing
         measure(src, cases[0], 2, START_S, 1)
     results = []
-    scratch = tempfile.TemporaryDirectory(prefix="bowedstring-floor-")
-    for r in range(args.rounds):
-        order = list(trees.items()) if r % 2 == 0 else list(trees.items())[::-1]
-        m = floor(Path(scratch.name)) | {"round": r, "tree": "libraries", "case": FLOOR_CASE, "load": load()}
-        results.append(m)
-        print(json.dumps(m), flush=True)
-        for label, src in order:
-            m = measure(src, cases[0], 2, START_S, max(counts)) | {"round": r, "tree": label, "case": "start-up",
-                                                              "workers": max(counts), "load": load()}
-            results.append(m)
-            print(json.dumps(m), flush=True)
-        for case in cases:
-            if 2 in counts:
-                m = ceiling(HERE, case, args.count) | {"round": r, "tree": "new", "case": f"{case} {CEILING_CASE}",
-                                                       "load": load()}
-                results.append(m)
-                print(json.dumps(m), flush=True)
-            for workers in counts:
-                for label, src in order:
-                    m = measure(src, case, args.count, args.duration, workers) | {
-                        "round": r, "tree": label, "case": case, "workers": workers, "load": load()}
-                    results.append(m)
-                    print(json.dumps(m), flush=True)
-    scratch.cleanup()
+
+    def record(measurement: dict, **labels) -> None:
+        results.append(measurement | labels | {"load": load()})
+        print(json.dumps(results[-1]), flush=True)
+
+    with tempfile.TemporaryDirectory(prefix="bowedstring-floor-") as scratch:
+        for r in range(args.rounds):
+            order = list(trees.items()) if r % 2 == 0 else list(trees.items())[::-1]
+            record(floor(Path(scratch)), round=r, tree="libraries", case=FLOOR_CASE)
+            for label, src in order:
+                record(measure(src, cases[0], 2, START_S, max(counts)), round=r, tree=label, case="start-up",
+                       workers=max(counts))
+            for case in cases:
+                if 2 in counts:
+                    record(ceiling(HERE, case, args.count), round=r, tree="new", case=f"{case} {CEILING_CASE}")
+                for workers in counts:
+                    for label, src in order:
+                        record(measure(src, case, args.count, args.duration, workers), round=r, tree=label,
+                               case=case, workers=workers)
     summarise(results, trees, ["start-up"] + cases, counts)
 
 
@@ -205,10 +203,10 @@ def summarise(results: list, trees: dict, cases: list, counts: list) -> None:
             print(f"| {case} | {workers} | " + " | ".join(span(list(w[t].values())) for t in trees)
                   + f" | {span(ratio)} | {span(scaling)} |")
     for case in cases:
-        ratios = [m["ratio"] for m in results if m["case"] == f"{case} {CEILING_CASE}"]
-        if ratios:
-            print(f"\n{case}: {CEILING_CASE} (the kernel alone on {CEILING_CELLS} cells, 1 thread / 2 threads): "
-                  f"{span(ratios)}")
+        tries = [m for m in results if m["case"] == f"{case} {CEILING_CASE}"]
+        if tries:
+            print(f"\n{case}: {CEILING_CASE} (the kernel alone on {tries[0]['cells']} cells, 1 thread / 2 threads): "
+                  f"{span([m['ratio'] for m in tries])}")
 
 
 if __name__ == "__main__":

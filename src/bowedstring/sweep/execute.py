@@ -20,9 +20,9 @@
 
 Cells go to the workers in batches (BATCHES_PER_WORKER per worker, at most MAX_BATCH cells, and
 smaller towards the end, so that the workers finish together) so that the per-task overhead
-stays small against the cells' run time; a few batches per worker are
-kept in flight, and this process stores the completed batches at most once every FLUSH_S
-seconds (``_Flushes``: the first at once; a crash loses at most the cells of the last FLUSH_S).
+stays small against the cells' run time; a few batches per worker are kept in flight, and this
+process stores the completed batches at most once every FLUSH_S seconds (``_Flushes``: the
+first at once; a crash loses at most the cells of the last FLUSH_S).
 """
 
 from __future__ import annotations
